@@ -1,0 +1,27 @@
+# diffbot: the two user commands are `make demo` and `make test` (see README.md).
+SHELL := /bin/bash
+ROOT := $(abspath .)
+WS ?= $(ROOT)/build/ws
+RESULTS ?= $(ROOT)/results
+export DIFFBOT_WS := $(WS)
+
+.PHONY: demo test build bench lint clean
+
+## build: install missing Debian packages, build the catkin workspace in build/ws
+build:
+	tools/setup.sh
+
+## demo: run the paper's four-point experiment headless; results in results/
+demo: build
+	tools/demo.sh "$(RESULTS)"
+
+## test: build, catkin_lint, every gtest and rostest; ends with "N passed, N failed"
+test: build
+	tools/run_tests.sh
+
+## bench: Google Benchmark of the model
+bench: build
+	tools/bench.sh
+
+clean:
+	rm -rf build

@@ -1,0 +1,43 @@
+<?xml version="1.0"?>
+<!-- The whole robot: simulator, posture controller, robot_state_publisher (wheel TF from
+     joint_states), the travelled path, and optionally rviz and a rosbag of the plotted topics.
+     Send a goal: rostopic pub <ns>/goal geometry_msgs/PoseStamped ..., the go_to_pose action,
+     or rviz's 2D Nav Goal. -->
+<launch>
+  <arg name="ns" default="" doc="robot namespace (empty: global); topics and TF live inside it"/>
+  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
+  <arg name="rviz" default="false" doc="open rviz with rviz/diffbot.rviz"/>
+  <arg name="record" default="false" doc="record the plotted topics with rosbag into results_dir"/>
+  <arg name="results_dir" default="$(env PWD)/results" doc="where the bag goes"/>
+  <arg name="respawn_controller" default="true" doc="restart the controller if it dies"/>
+
+  <include file="$(find diffbot_bringup)/launch/sim.launch">
+    <arg name="ns" value="$(arg ns)"/>
+    <arg name="config" value="$(arg config)"/>
+    <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="record" value="false"/>
+  </include>
+
+  <group ns="$(arg ns)">
+    <remap from="/tf" to="tf"/>
+    <remap from="/tf_static" to="tf_static"/>
+
+    <node pkg="diffbot_control" type="posture_controller_node" name="posture_controller" output="screen"
+          respawn="$(arg respawn_controller)" respawn_delay="0.5">
+      <remap from="/move_base_simple/goal" to="goal"/>
+    </node>
+
+    <param name="robot_description" textfile="$(find diffbot_bringup)/urdf/diffbot.urdf"/>
+    <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
+    <node pkg="diffbot_bringup" type="path_publisher" name="path_publisher"/>
+
+    <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_bringup)/rviz/diffbot.rviz">
+      <remap from="/move_base_simple/goal" to="goal"/>
+    </node>
+
+    <node if="$(arg record)" pkg="rosbag" type="record" name="record"
+          args="-O $(arg results_dir)/diffbot.bag /clock odom joint_states wheel_cmd cmd_vel controller_state goal path tf tf_static go_to_pose/goal go_to_pose/result go_to_pose/feedback"/>
+  </group>
+</launch>

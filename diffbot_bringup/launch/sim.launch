@@ -1,0 +1,27 @@
+<?xml version="1.0"?>
+<!-- The simulator alone: loads the robot's YAML into its namespace and runs diffbot_sim_node,
+     which publishes odom, TF odom->base_link, joint_states and /clock. -->
+<launch>
+  <arg name="ns" default="" doc="robot namespace (empty: global); topics and TF live inside it"/>
+  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
+  <arg name="rviz" default="false" doc="open rviz (diffbot.launch draws the full scene)"/>
+  <arg name="record" default="false" doc="record the plotted topics with rosbag into results_dir"/>
+  <arg name="results_dir" default="$(env PWD)/results" doc="where the bag goes"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <group ns="$(arg ns)">
+    <rosparam file="$(arg config)" command="load"/>
+    <param name="realtime_factor" value="$(arg realtime_factor)" type="double"/>
+    <!-- each robot has its own TF tree: frames stay odom/base_link, topics are <ns>/tf -->
+    <remap from="/tf" to="tf"/>
+    <remap from="/tf_static" to="tf_static"/>
+
+    <node pkg="diffbot_sim" type="diffbot_sim_node" name="diffbot_sim" output="screen" required="true"/>
+
+    <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_bringup)/rviz/diffbot.rviz"/>
+    <node if="$(arg record)" pkg="rosbag" type="record" name="record"
+          args="-O $(arg results_dir)/diffbot.bag /clock odom joint_states wheel_cmd cmd_vel tf tf_static"/>
+  </group>
+</launch>

@@ -1,0 +1,113 @@
+#pragma once
+
+// Shared helpers of the diffbot rostest integration tests: waiting on a condition with a deadline
+// (never sleep-and-hope), latest-message capture, and named tolerances.
+
+#include <ros/ros.h>
+
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace diffbot_test
+{
+
+/// Wall-clock deadline used by default for conditions that depend on nodes starting [s].
+constexpr double kStartupTimeout = 30.0;
+/// Period at which waitFor() polls callbacks and the condition [s, wall].
+constexpr double kPollPeriod = 0.002;
+
+/**
+ * \brief Spins the global callback queue until the condition holds or the wall-clock deadline passes.
+ * \param condition predicate evaluated after each spin
+ * \param timeout wall-clock deadline [s]
+ * \return true when the condition held before the deadline
+ */
+inline bool waitFor(const std::function<bool()>& condition, double timeout)
+{
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::ok())
+  {
+    ros::spinOnce();
+    if (condition())
+    {
+      return true;
+    }
+    if (ros::WallTime::now() > deadline)
+    {
+      return false;
+    }
+    ros::WallDuration(kPollPeriod).sleep();
+  }
+  return false;
+}
+
+/**
+ * \brief Spins until the simulated clock has advanced by the given duration (or a wall deadline).
+ * \param duration simulated time to wait [s]
+ * \param wall_timeout wall-clock deadline [s]
+ * \return true when sim time advanced by duration
+ */
+inline bool waitForSimTime(double duration, double wall_timeout)
+{
+  const ros::Time start = ros::Time::now();
+  return waitFor([&] { return (ros::Time::now() - start).toSec() >= duration; }, wall_timeout);
+}
+
+/**
+ * \brief Subscribes to a topic and keeps the latest message and a count.
+ */
+template <typename Msg>
+class Latest
+{
+public:
+  /// \param nh node handle \param topic topic name, relative to nh \param queue subscriber queue size
+  Latest(ros::NodeHandle& nh, const std::string& topic, uint32_t queue = 100)
+  {
+    sub_ = nh.subscribe<Msg>(topic, queue, [this](const typename Msg::ConstPtr& msg) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      msg_ = msg;
+      ++count_;
+      if (on_message_)
+      {
+        on_message_(*msg);
+      }
+    });
+  }
+
+  /// \brief Latest message, or nullptr before the first.
+  typename Msg::ConstPtr get() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return msg_;
+  }
+
+  /// \brief Number of messages received.
+  size_t count() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return count_;
+  }
+
+  /// \brief Waits (wall deadline) until at least n messages have arrived in total.
+  bool waitForCount(size_t n, double timeout = kStartupTimeout)
+  {
+    return waitFor([&] { return count() >= n; }, timeout);
+  }
+
+  /// \brief Optional hook called for every message in the callback (for recording series).
+  void onMessage(std::function<void(const Msg&)> hook) { on_message_ = std::move(hook); }
+
+  /// \brief Number of publishers connected.
+  uint32_t publishers() const { return sub_.getNumPublishers(); }
+
+private:
+  ros::Subscriber sub_;
+  mutable std::mutex mutex_;
+  typename Msg::ConstPtr msg_;
+  size_t count_ = 0;
+  std::function<void(const Msg&)> on_message_;
+};
+
+}  // namespace diffbot_test

@@ -1,0 +1,238 @@
+// Integration test of diffbot_sim_node: topics and rates, the commanded motion, bad commands,
+// the watchdog and the services, against the real node started by sim.launch.
+
+#include <diffbot_msgs/SetPose.h>
+#include <diffbot_msgs/WheelVelocities.h>
+#include <geometry_msgs/Twist.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_srvs/Empty.h>
+#include <tf2/utils.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "ros_fixture.h"
+
+namespace
+{
+using diffbot_test::Latest;
+using diffbot_test::waitFor;
+
+constexpr double kWallTimeout = 20.0;          ///< deadline of each condition [s, wall]
+constexpr double kRateWindow = 2.0;            ///< window of the rate measurement [s, sim]
+constexpr double kRateTolerance = 0.02;        ///< relative error of the measured rates [-]
+constexpr double kSpeedTolerance = 1e-3;       ///< settled speed vs r * omega_ref [m/s]
+constexpr double kStoppedSpeed = 1e-4;         ///< speed treated as stopped [m/s]
+constexpr double kPoseTolerance = 1e-6;        ///< set_pose accuracy [m, rad]
+constexpr double kCommandPeriod = 0.02;        ///< period of the commands the test publishes [s, wall]
+constexpr double kWheelRef = 4.0;              ///< wheel reference of the straight run [rad/s]
+constexpr double kSettleTime = 1.0;            ///< time for the wheel loop to settle [s, sim]
+
+class SimIntegration : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    ASSERT_TRUE(nh_.getParam("wheel_radius", wheel_radius_));
+    ASSERT_TRUE(nh_.getParam("odom_rate", odom_rate_));
+    ASSERT_TRUE(nh_.getParam("command_timeout", command_timeout_));
+    wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", 10);
+    twist_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+    ASSERT_TRUE(odom_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no odom from diffbot_sim";
+    ASSERT_TRUE(waitFor([&] { return wheel_pub_.getNumSubscribers() > 0 && twist_pub_.getNumSubscribers() > 0; },
+                        kWallTimeout));
+    // Every test starts at the origin at rest.
+    ros::ServiceClient reset = nh_.serviceClient<std_srvs::Empty>("reset");
+    ASSERT_TRUE(reset.waitForExistence(ros::Duration(kWallTimeout)));
+    std_srvs::Empty srv;
+    ASSERT_TRUE(reset.call(srv));
+    ASSERT_TRUE(waitFor([&] { return speed() < kStoppedSpeed && std::abs(odom_.get()->pose.pose.position.x) < kPoseTolerance; },
+                        kWallTimeout));
+  }
+
+  double speed() const
+  {
+    const auto odom = odom_.get();
+    return std::hypot(odom->twist.twist.linear.x, odom->twist.twist.angular.z);
+  }
+
+  /// Publishes the wheel command repeatedly while waiting for the condition (as a controller does).
+  bool driveUntil(double right, double left, const std::function<bool()>& condition)
+  {
+    diffbot_msgs::WheelVelocities cmd;
+    cmd.right = right;
+    cmd.left = left;
+    ros::WallTime next_publish;
+    return waitFor(
+        [&] {
+          if (ros::WallTime::now() >= next_publish)
+          {
+            cmd.header.stamp = ros::Time::now();
+            wheel_pub_.publish(cmd);
+            next_publish = ros::WallTime::now() + ros::WallDuration(kCommandPeriod);
+          }
+          return condition();
+        },
+        kWallTimeout);
+  }
+
+  ros::NodeHandle nh_;
+  Latest<nav_msgs::Odometry> odom_{ nh_, "odom" };
+  Latest<sensor_msgs::JointState> joints_{ nh_, "joint_states" };
+  ros::Publisher wheel_pub_;
+  ros::Publisher twist_pub_;
+  double wheel_radius_ = 0.0;
+  double odom_rate_ = 0.0;
+  double command_timeout_ = 0.0;
+};
+
+TEST_F(SimIntegration, PublishesOdomJointStatesAndTfAtOdomRate)
+{
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);
+  size_t tf_count = 0;
+  ros::Subscriber tf_sub = nh_.subscribe<tf2_msgs::TFMessage>("tf", 100, [&](const tf2_msgs::TFMessage::ConstPtr& msg) {
+    for (const auto& t : msg->transforms)
+    {
+      tf_count += (t.header.frame_id == "odom" && t.child_frame_id == "base_link") ? 1 : 0;
+    }
+  });
+  ASSERT_TRUE(waitFor([&] { return tf_count > 0; }, kWallTimeout));
+  const size_t odom_start = odom_.count();
+  const size_t joints_start = joints_.count();
+  const size_t tf_start = tf_count;
+  const ros::Time start = odom_.get()->header.stamp;
+  ASSERT_TRUE(waitFor([&] { return (odom_.get()->header.stamp - start).toSec() >= kRateWindow; }, kWallTimeout));
+  const double window = (odom_.get()->header.stamp - start).toSec();
+  const double expected = odom_rate_ * window;
+  EXPECT_NEAR(static_cast<double>(odom_.count() - odom_start), expected, kRateTolerance * expected + 1.0);
+  EXPECT_NEAR(static_cast<double>(joints_.count() - joints_start), expected, kRateTolerance * expected + 2.0);
+  EXPECT_NEAR(static_cast<double>(tf_count - tf_start), expected, kRateTolerance * expected + 2.0);
+
+  const auto odom = odom_.get();
+  EXPECT_EQ(odom->header.frame_id, "odom");
+  EXPECT_EQ(odom->child_frame_id, "base_link");
+  const auto joints = joints_.get();
+  ASSERT_EQ(joints->name.size(), 2u);
+  EXPECT_EQ(joints->name[0], "left_wheel_joint");
+  EXPECT_EQ(joints->name[1], "right_wheel_joint");
+  EXPECT_EQ(joints->velocity.size(), 2u);
+  // The odom stamp is the sim clock, and TF carries the same stamps.
+  EXPECT_TRUE(waitFor([&] { return buffer.canTransform("odom", "base_link", odom_.get()->header.stamp); }, kWallTimeout));
+}
+
+TEST_F(SimIntegration, StraightCommandMovesForwardAtWheelSpeedTimesRadius)
+{
+  const double start_time = odom_.get()->header.stamp.toSec();
+  ASSERT_TRUE(driveUntil(kWheelRef, kWheelRef,
+                         [&] { return odom_.get()->header.stamp.toSec() - start_time > kSettleTime; }));
+  const auto odom = odom_.get();
+  EXPECT_NEAR(odom->twist.twist.linear.x, wheel_radius_ * kWheelRef, kSpeedTolerance);
+  EXPECT_NEAR(odom->twist.twist.angular.z, 0.0, kSpeedTolerance);
+  EXPECT_GT(odom->pose.pose.position.x, 0.0);
+  EXPECT_NEAR(odom->pose.pose.position.y, 0.0, kPoseTolerance);
+  const auto joints = joints_.get();
+  EXPECT_NEAR(joints->velocity[0], kWheelRef, kSpeedTolerance / wheel_radius_);
+  EXPECT_NEAR(joints->velocity[1], kWheelRef, kSpeedTolerance / wheel_radius_);
+  EXPECT_GT(joints->position[0], 0.0);
+}
+
+TEST_F(SimIntegration, OppositeCommandTurnsCounterClockwise)
+{
+  // right forward, left backward: positive yaw rate (REP 103)
+  const double start_time = odom_.get()->header.stamp.toSec();
+  ASSERT_TRUE(driveUntil(kWheelRef, -kWheelRef,
+                         [&] { return odom_.get()->header.stamp.toSec() - start_time > kSettleTime; }));
+  EXPECT_GT(odom_.get()->twist.twist.angular.z, 0.0);
+  EXPECT_NEAR(odom_.get()->twist.twist.linear.x, 0.0, kSpeedTolerance);
+}
+
+TEST_F(SimIntegration, WatchdogStopsTheRobotWhenCommandsStop)
+{
+  const double start_time = odom_.get()->header.stamp.toSec();
+  ASSERT_TRUE(driveUntil(kWheelRef, kWheelRef,
+                         [&] { return odom_.get()->header.stamp.toSec() - start_time > kSettleTime; }));
+  ASSERT_GT(odom_.get()->twist.twist.linear.x, wheel_radius_ * kWheelRef / 2.0);
+  const double last_command = ros::Time::now().toSec();
+  // No more commands: stopped after command_timeout plus the braking time.
+  ASSERT_TRUE(waitFor([&] { return speed() < kStoppedSpeed; }, kWallTimeout));
+  const double stopped_at = odom_.get()->header.stamp.toSec();
+  EXPECT_GT(stopped_at - last_command, command_timeout_ * 0.5) << "stopped before the watchdog should act";
+  EXPECT_LT(stopped_at - last_command, command_timeout_ + kSettleTime) << "watchdog too slow";
+}
+
+TEST_F(SimIntegration, NonFiniteCommandsAreRefusedAndTheLastValidIsKept)
+{
+  const double start_time = odom_.get()->header.stamp.toSec();
+  ASSERT_TRUE(driveUntil(kWheelRef, kWheelRef,
+                         [&] { return odom_.get()->header.stamp.toSec() - start_time > kSettleTime; }));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  geometry_msgs::Twist bad_twist;
+  bad_twist.linear.x = nan;
+  twist_pub_.publish(bad_twist);
+  const double bad_start = odom_.get()->header.stamp.toSec();
+  // A stream of bad commands: refused; the last valid command is held until the watchdog.
+  ASSERT_TRUE(driveUntil(inf, nan, [&] { return odom_.get()->header.stamp.toSec() - bad_start > command_timeout_ / 2.0; }));
+  EXPECT_NEAR(odom_.get()->twist.twist.linear.x, wheel_radius_ * kWheelRef, kSpeedTolerance);
+  EXPECT_TRUE(std::isfinite(odom_.get()->pose.pose.position.x));
+  // ... and after command_timeout the watchdog brakes, since no valid command came.
+  ASSERT_TRUE(waitFor([&] { return speed() < kStoppedSpeed; }, kWallTimeout));
+}
+
+TEST_F(SimIntegration, TwistCommandIsTurnedIntoWheelSpeeds)
+{
+  constexpr double kLinear = 0.1;  // [m/s]
+  geometry_msgs::Twist twist;
+  twist.linear.x = kLinear;
+  const double start_time = odom_.get()->header.stamp.toSec();
+  ros::WallTime next;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        if (ros::WallTime::now() >= next)
+        {
+          twist_pub_.publish(twist);
+          next = ros::WallTime::now() + ros::WallDuration(kCommandPeriod);
+        }
+        return odom_.get()->header.stamp.toSec() - start_time > kSettleTime;
+      },
+      kWallTimeout));
+  EXPECT_NEAR(odom_.get()->twist.twist.linear.x, kLinear, kSpeedTolerance);
+}
+
+TEST_F(SimIntegration, SetPoseTeleportsAndRefusesNonFinite)
+{
+  ros::ServiceClient set_pose = nh_.serviceClient<diffbot_msgs::SetPose>("set_pose");
+  ASSERT_TRUE(set_pose.waitForExistence(ros::Duration(kWallTimeout)));
+  diffbot_msgs::SetPose srv;
+  srv.request.x = 1.5;
+  srv.request.y = -0.5;
+  srv.request.yaw = 3.0 * M_PI / 2.0;  // wrapped to -pi/2
+  ASSERT_TRUE(set_pose.call(srv));
+  EXPECT_TRUE(srv.response.success);
+  ASSERT_TRUE(waitFor([&] { return std::abs(odom_.get()->pose.pose.position.x - 1.5) < kPoseTolerance; }, kWallTimeout));
+  const auto odom = odom_.get();
+  EXPECT_NEAR(odom->pose.pose.position.y, -0.5, kPoseTolerance);
+  EXPECT_NEAR(tf2::getYaw(odom->pose.pose.orientation), -M_PI / 2.0, kPoseTolerance);
+
+  srv.request.x = std::numeric_limits<double>::quiet_NaN();
+  ASSERT_TRUE(set_pose.call(srv));
+  EXPECT_FALSE(srv.response.success);
+  EXPECT_FALSE(srv.response.message.empty());
+  EXPECT_TRUE(std::isfinite(odom_.get()->pose.pose.position.x));
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "sim_integration_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,15 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>diffbot_msgs</name>
+  <version>0.1.0</version>
+  <description>Messages, services and actions of the diffbot differential-drive simulator and posture controller.</description>
+  <maintainer email="diffbot@example.com">diffbot developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <depend>actionlib_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
+  <exec_depend>message_runtime</exec_depend>
+</package>

@@ -1,0 +1,81 @@
+#pragma once
+
+#include <string>
+
+namespace diffbot_sim
+{
+
+/**
+ * \brief Physical parameters of the differential-drive robot (paper section II, SI units).
+ *
+ * The names match the keys of diffbot_bringup/config/diffbot.yaml.
+ */
+struct ModelParams
+{
+  double wheel_radius = 0.0;            ///< r, wheel radius [m]
+  double wheel_separation = 0.0;        ///< L, distance between the wheels [m]
+  double chassis_mass = 0.0;            ///< m_c, chassis mass [kg]
+  double wheel_mass = 0.0;              ///< m_w, mass of one wheel with its motor [kg]
+  double chassis_inertia = 0.0;         ///< J_c, chassis about the vertical axis through its CoM [kg m^2]
+  double wheel_inertia = 0.0;           ///< J_w, wheel with motor about the wheel axis [kg m^2]
+  double wheel_inertia_diameter = 0.0;  ///< J_m, wheel with motor about a wheel diameter [kg m^2]
+  double com_offset = 0.0;              ///< d, CoM ahead of the axle midpoint along +x [m]
+  double wheel_loop_gain = 0.0;         ///< K_in, internal wheel loop gain (eq 16) [N s/rad]
+  double max_traction_force = 0.0;      ///< F_max, traction force limit of one wheel [N]
+
+  /**
+   * \brief Checks every value: finite, and strictly positive except com_offset (any finite value).
+   * \return empty string when valid, otherwise one line naming the first bad key and its value.
+   */
+  std::string validate() const;
+
+  /// \brief Total mass m = m_c + 2 m_w (eq 10) [kg].
+  double totalMass() const;
+
+  /// \brief Total moment of inertia J = m_c d^2 + m_w L^2 / 2 + J_c + 2 J_m (eq 11) [kg m^2].
+  double totalInertia() const;
+
+  /// \brief Mass seen by the linear dynamics, m + 2 J_w / r^2 (eq 14) [kg].
+  double effectiveMass() const;
+
+  /// \brief Inertia seen by the rotational dynamics, J + L^2 J_w / (2 r^2) (eq 15) [kg m^2].
+  double effectiveInertia() const;
+
+  /// \brief Largest linear acceleration the saturated motors give from rest, 2 F_max / m [m/s^2].
+  double maxLinearAcceleration() const;
+};
+
+/// \brief Angular velocities of the two wheels [rad/s].
+struct WheelSpeeds
+{
+  double right = 0.0;  ///< omega_R [rad/s]
+  double left = 0.0;   ///< omega_L [rad/s]
+};
+
+/// \brief Body velocities of the robot in base_link [m/s], [rad/s].
+struct BodyVelocity
+{
+  double v = 0.0;      ///< linear velocity along +x [m/s]
+  double omega = 0.0;  ///< angular velocity about +z [rad/s]
+};
+
+/**
+ * \brief Wheel angular velocities of a body velocity (eq 2-3).
+ * \param body linear [m/s] and angular [rad/s] velocity
+ * \param wheel_radius r [m]
+ * \param wheel_separation L [m]
+ */
+WheelSpeeds wheelSpeedsFromBody(const BodyVelocity& body, double wheel_radius, double wheel_separation);
+
+/**
+ * \brief Body velocity of the wheel angular velocities (eq 4).
+ * \param wheels right and left wheel angular velocity [rad/s]
+ * \param wheel_radius r [m]
+ * \param wheel_separation L [m]
+ */
+BodyVelocity bodyFromWheelSpeeds(const WheelSpeeds& wheels, double wheel_radius, double wheel_separation);
+
+/// \brief Wraps an angle to (-pi, pi] [rad].
+double wrapAngle(double angle);
+
+}  // namespace diffbot_sim

@@ -1,0 +1,68 @@
+#pragma once
+
+#include <diffbot_msgs/SetPose.h>
+#include <diffbot_msgs/WheelVelocities.h>
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <std_srvs/Empty.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <memory>
+#include <string>
+
+#include "diffbot_sim/simulator.h"
+
+namespace diffbot_sim
+{
+
+/**
+ * \brief ROS interface of the simulator: reads the YAML parameters, takes wheel_cmd and cmd_vel,
+ *        serves reset and set_pose, and publishes odom, TF odom->base_link, joint_states and /clock
+ *        once per odom period, paced at realtime_factor against the wall clock.
+ *
+ * The node is the clock: it stamps everything with its own simulated time and publishes /clock.
+ */
+class SimNode
+{
+public:
+  /**
+   * \param nh node handle in the robot's namespace (topics and the shared YAML keys)
+   * \param private_nh private node handle (~odom_frame, ~base_frame)
+   */
+  SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+
+  /// \brief True when the parameters were valid and the node is ready to run.
+  bool configured() const { return simulator_ != nullptr; }
+
+  /// \brief The configuration error, one line naming the key and value (empty when configured).
+  const std::string& error() const { return error_; }
+
+  /// \brief Runs the simulation loop until shutdown. \return process exit code
+  int run();
+
+private:
+  void wheelCommandCallback(const diffbot_msgs::WheelVelocities::ConstPtr& msg);
+  void twistCommandCallback(const geometry_msgs::Twist::ConstPtr& msg);
+  bool resetService(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
+  bool setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response);
+  void publish();
+  void logWatchdogTransitions();
+
+  ros::NodeHandle nh_;
+  std::unique_ptr<Simulator> simulator_;
+  std::string error_;
+  std::string odom_frame_;
+  std::string base_frame_;
+
+  ros::Subscriber wheel_cmd_sub_;
+  ros::Subscriber cmd_vel_sub_;
+  ros::ServiceServer reset_srv_;
+  ros::ServiceServer set_pose_srv_;
+  ros::Publisher odom_pub_;
+  ros::Publisher joint_state_pub_;
+  ros::Publisher clock_pub_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  bool watchdog_was_active_ = true;
+};
+
+}  // namespace diffbot_sim

@@ -1,0 +1,104 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "diffbot_sim/diff_drive_model.h"
+
+namespace diffbot_sim
+{
+
+/// \brief Timing and safety settings of the simulator (YAML keys of the same names).
+struct SimSettings
+{
+  double physics_rate = 1000.0;   ///< RK4 steps per simulated second [Hz]
+  double odom_rate = 100.0;       ///< publication rate of odom, TF, joint_states, /clock [Hz]
+  double command_timeout = 0.5;   ///< watchdog: references drop to zero after this [s, sim time]
+  double realtime_factor = 1.0;   ///< simulated seconds per wall second; 0 = as fast as possible [-]
+
+  /**
+   * \brief Checks the settings: rates finite and > 0, physics_rate an integer multiple of odom_rate,
+   *        command_timeout finite and > 0, realtime_factor finite and >= 0.
+   * \return empty when valid, otherwise one line naming the key and the value
+   */
+  std::string validate() const;
+
+  /// \brief Physics steps per publication period (physics_rate / odom_rate) [-].
+  int stepsPerPeriod() const;
+};
+
+/**
+ * \brief The ROS-free simulation loop: the model, the latest wheel command, the command watchdog and
+ *        the simulated clock. The node calls advancePeriod() and publishes what it reads back.
+ *
+ * Simulated time is the step count divided by physics_rate, so it never drifts.
+ */
+class Simulator
+{
+public:
+  /**
+   * \param params physical parameters
+   * \param settings timing settings
+   * \throws std::invalid_argument when either fails validation
+   */
+  Simulator(const ModelParams& params, const SimSettings& settings);
+
+  /**
+   * \brief Stores a wheel command received now.
+   * \param reference omega_Rref, omega_Lref [rad/s]
+   * \return false when a value is not finite: the command is refused and the previous one kept
+   */
+  bool commandWheels(const WheelSpeeds& reference);
+
+  /**
+   * \brief Stores a body-velocity command (teleop), turned into wheel references by eq 2-3.
+   * \param body v [m/s], omega [rad/s]
+   * \return false when a value is not finite (refused, previous command kept)
+   */
+  bool commandBody(const BodyVelocity& body);
+
+  /// \brief Forgets the command: references zero until the next command.
+  void clearCommand();
+
+  /// \brief Advances one publication period (stepsPerPeriod() RK4 steps), applying the watchdog.
+  void advancePeriod();
+
+  /// \brief Simulated time since start [s].
+  double time() const { return static_cast<double>(steps_) * dt_; }
+
+  /// \brief True while the watchdog holds the references at zero (no command for command_timeout).
+  bool watchdogActive() const { return watchdog_active_; }
+
+  /// \brief Age of the last accepted command [s], or a negative value when there is none.
+  double commandAge() const { return has_command_ ? time() - command_time_ : -1.0; }
+
+  /// \brief Teleports the robot (at rest, command cleared). \return false when a value is not finite.
+  bool setPose(double x, double y, double phi);
+
+  /// \brief Robot back to the origin at rest, wheel angles zero, command cleared. Time keeps running.
+  void reset();
+
+  /// \brief The model, for reading its state.
+  const DiffDriveModel& model() const { return model_; }
+
+  /// \brief The settings in use.
+  const SimSettings& settings() const { return settings_; }
+
+  /// \brief Physics step [s].
+  double dt() const { return dt_; }
+
+private:
+  void applyWatchdog();
+
+  DiffDriveModel model_;
+  SimSettings settings_;
+  double dt_;
+  int steps_per_period_;
+  std::uint64_t steps_ = 0;
+  bool has_command_ = false;
+  double command_time_ = 0.0;
+  WheelSpeeds command_;
+  bool watchdog_active_ = true;
+};
+
+}  // namespace diffbot_sim

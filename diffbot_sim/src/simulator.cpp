@@ -1,0 +1,128 @@
+#include "diffbot_sim/simulator.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace diffbot_sim
+{
+namespace
+{
+/// Largest relative mismatch accepted for physics_rate / odom_rate being an integer [-].
+constexpr double kRateRatioTolerance = 1e-9;
+
+std::string invalid(const char* key, double value, const char* rule)
+{
+  std::ostringstream msg;
+  msg << "parameter '" << key << "' = " << value << " is invalid: " << rule;
+  return msg.str();
+}
+}  // namespace
+
+std::string SimSettings::validate() const
+{
+  if (!std::isfinite(physics_rate) || physics_rate <= 0.0)
+  {
+    return invalid("physics_rate", physics_rate, "it must be a finite number > 0");
+  }
+  if (!std::isfinite(odom_rate) || odom_rate <= 0.0)
+  {
+    return invalid("odom_rate", odom_rate, "it must be a finite number > 0");
+  }
+  const double ratio = physics_rate / odom_rate;
+  if (ratio < 1.0 || std::abs(ratio - std::round(ratio)) > kRateRatioTolerance * ratio)
+  {
+    return invalid("odom_rate", odom_rate, "physics_rate must be an integer multiple of it");
+  }
+  if (!std::isfinite(command_timeout) || command_timeout <= 0.0)
+  {
+    return invalid("command_timeout", command_timeout, "it must be a finite number > 0");
+  }
+  if (!std::isfinite(realtime_factor) || realtime_factor < 0.0)
+  {
+    return invalid("realtime_factor", realtime_factor, "it must be a finite number >= 0 (0: as fast as possible)");
+  }
+  return {};
+}
+
+int SimSettings::stepsPerPeriod() const
+{
+  return static_cast<int>(std::lround(physics_rate / odom_rate));
+}
+
+Simulator::Simulator(const ModelParams& params, const SimSettings& settings) : model_(params), settings_(settings)
+{
+  const std::string error = settings.validate();
+  if (!error.empty())
+  {
+    throw std::invalid_argument(error);
+  }
+  dt_ = 1.0 / settings_.physics_rate;
+  steps_per_period_ = settings_.stepsPerPeriod();
+}
+
+bool Simulator::commandWheels(const WheelSpeeds& reference)
+{
+  if (!std::isfinite(reference.right) || !std::isfinite(reference.left))
+  {
+    return false;
+  }
+  command_ = reference;
+  command_time_ = time();
+  has_command_ = true;
+  applyWatchdog();
+  return true;
+}
+
+bool Simulator::commandBody(const BodyVelocity& body)
+{
+  if (!std::isfinite(body.v) || !std::isfinite(body.omega))
+  {
+    return false;
+  }
+  const ModelParams& p = model_.params();
+  return commandWheels(wheelSpeedsFromBody(body, p.wheel_radius, p.wheel_separation));
+}
+
+void Simulator::clearCommand()
+{
+  has_command_ = false;
+  command_ = {};
+  applyWatchdog();
+}
+
+void Simulator::applyWatchdog()
+{
+  const bool fresh = has_command_ && (time() - command_time_) < settings_.command_timeout;
+  watchdog_active_ = !fresh;
+  model_.setWheelReferences(fresh ? command_ : WheelSpeeds{});
+}
+
+void Simulator::advancePeriod()
+{
+  for (int i = 0; i < steps_per_period_; ++i)
+  {
+    applyWatchdog();
+    model_.step(dt_);
+    ++steps_;
+  }
+  applyWatchdog();
+}
+
+bool Simulator::setPose(double x, double y, double phi)
+{
+  if (!model_.setPose(x, y, phi))
+  {
+    return false;
+  }
+  clearCommand();
+  return true;
+}
+
+void Simulator::reset()
+{
+  model_.reset();
+  clearCommand();
+}
+
+}  // namespace diffbot_sim

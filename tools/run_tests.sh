@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Runs every test of the workspace (built by tools/setup.sh): catkin_lint, the gtests and the
+# rostests, then prints "N passed, N failed" counted from the JUnit XML results.
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ws="${DIFFBOT_WS:-$root/build/ws}"
+results="$ws/build/test_results"
+# shellcheck disable=SC1091
+source "$ws/devel/setup.bash"
+rm -rf "$results"
+mkdir -p "$results/lint"
+
+# catkin_lint, recorded as one JUnit test case so it counts with the rest.
+lint_log="$results/lint/catkin_lint.log"
+catkin_lint -W2 --strict --explain "$root"/diffbot_* >"$lint_log" 2>&1
+lint_rc=$?
+/usr/bin/python3 - "$lint_log" "$lint_rc" "$results/lint/catkin_lint.xml" <<'PY'
+import sys
+from xml.sax.saxutils import escape
+log, rc, out = open(sys.argv[1]).read(), int(sys.argv[2]), sys.argv[3]
+body = '' if rc == 0 else f'<failure message="catkin_lint reported problems">{escape(log)}</failure>'
+open(out, 'w').write(f'<testsuite name="catkin_lint" tests="1"><testcase classname="catkin_lint" name="all_packages">{body}</testcase></testsuite>\n')
+PY
+[ "$lint_rc" -eq 0 ] && echo "catkin_lint: clean" || { echo "catkin_lint: problems"; cat "$lint_log"; }
+
+# gtests and rostests. Failures are read from the XML below, not from make's status.
+catkin_make -C "$ws" run_tests -j1 >"$ws/test.log" 2>&1
+echo "tests: log in $ws/test.log"
+/usr/bin/python3 "$root/tools/summarize_results.py" "$results"
