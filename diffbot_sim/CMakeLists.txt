@@ -58,13 +58,29 @@ install(DIRECTORY include/${PROJECT_NAME}/
 )
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_diff_drive_model test/test_diff_drive_model.cpp)
-  target_link_libraries(test_diff_drive_model diffbot_sim_core)
+  # Unit tests of the ROS-free model library (gtest; run by run_tests_diffbot_sim_gtest).
+  catkin_add_gtest(test_diff_drive_model
+    test/test_model_params.cpp
+    test/test_diff_drive_model.cpp
+    test/test_simulator.cpp
+    test/test_main.cpp
+  )
+  if(TARGET test_diff_drive_model)
+    target_link_libraries(test_diff_drive_model diffbot_sim_core)
+  endif()
 
+  # Micro-benchmarks (Google Benchmark): built with the package, never run by the tests.
+  # Meaningful only with an optimised library; the workspace builds Release (tools/setup.sh).
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_executable(bench_diff_drive_model test/bench_diff_drive_model.cpp)
+    target_compile_options(bench_diff_drive_model PRIVATE -O2)
     target_link_libraries(bench_diff_drive_model diffbot_sim_core benchmark::benchmark)
-    set_target_properties(bench_diff_drive_model PROPERTIES EXCLUDE_FROM_ALL FALSE)
+    if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
+      message(WARNING "diffbot_sim: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release: "
+                      "bench_diff_drive_model will time an unoptimised library")
+    endif()
+  else()
+    message(STATUS "diffbot_sim: Google Benchmark not found, bench_diff_drive_model not built")
   endif()
 endif()

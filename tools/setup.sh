@@ -40,7 +40,7 @@ build() {
   jobs="$(nproc)"
   # The Debian interpreter has catkin_pkg and rospy; a python3 earlier on PATH may not.
   catkin_make -C "$ws" -j"$jobs" \
-    -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+    -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
     -DCMAKE_BUILD_TYPE=Release \
     -DCATKIN_ENABLE_TESTING="${CATKIN_ENABLE_TESTING:-ON}" \
     "$@" >"$ws/build.log" 2>&1 || { tail -n 60 "$ws/build.log"; echo "setup: build failed (full log: $ws/build.log)"; exit 1; }

@@ -227,6 +227,37 @@ TEST_F(SimIntegration, SetPoseTeleportsAndRefusesNonFinite)
   EXPECT_TRUE(std::isfinite(odom_.get()->pose.pose.position.x));
 }
 
+/// The launch file runs a second commander (rostopic pub, 3 rad/s on both wheels).
+class SimConflict : public SimIntegration
+{
+protected:
+  void SetUp() override
+  {
+    ASSERT_TRUE(odom_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no odom from diffbot_sim";
+    ASSERT_TRUE(nh_.getParam("wheel_radius", wheel_radius_));
+    ASSERT_TRUE(nh_.getParam("command_timeout", command_timeout_));
+    wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", 10);
+    ASSERT_TRUE(waitFor([&] { return wheel_pub_.getNumSubscribers() > 0; }, kWallTimeout));
+  }
+};
+
+TEST_F(SimConflict, TwoCommandersBrakeUntilOneStops)
+{
+  constexpr double kOtherWheelRef = 3.0;  // the other commander's reference [rad/s]
+  // Alone, the other commander drives the robot.
+  ASSERT_TRUE(waitFor([&] { return odom_.get()->twist.twist.linear.x > wheel_radius_ * kOtherWheelRef / 2.0; },
+                      kWallTimeout));
+  // While we command too, every command is refused and the robot brakes to a stop, and stays stopped.
+  ASSERT_TRUE(driveUntil(kWheelRef, kWheelRef, [&] { return speed() < kStoppedSpeed; }));
+  const double stopped_at = odom_.get()->header.stamp.toSec();
+  ASSERT_TRUE(driveUntil(kWheelRef, kWheelRef,
+                         [&] { return odom_.get()->header.stamp.toSec() - stopped_at > 2.0 * command_timeout_; }));
+  EXPECT_LT(speed(), kStoppedSpeed);
+  // When we stop, the remaining commander is obeyed again after command_timeout.
+  ASSERT_TRUE(waitFor([&] { return odom_.get()->twist.twist.linear.x > wheel_radius_ * kOtherWheelRef / 2.0; },
+                      kWallTimeout));
+}
+
 }  // namespace
 
 int main(int argc, char** argv)

@@ -21,11 +21,12 @@ constexpr double kPoseCovariance = 1e-9; ///< diagonal covariance of the exact p
 constexpr double kTwistCovariance = 1e-9;///< diagonal covariance of the exact twist [(m/s)^2, (rad/s)^2]
 /// Behind the wall-clock schedule by more than this many periods: drop the backlog, do not sprint [-].
 constexpr double kMaxLagPeriods = 10.0;
+constexpr double kRateTolerance = 0.1;   ///< accepted relative deviation of the odom rate (diagnostics) [-]
 const char* const kLeftJoint = "left_wheel_joint";
 const char* const kRightJoint = "right_wheel_joint";
 }  // namespace
 
-SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh)
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh), diagnostics_(nh, private_nh)
 {
   ParamReader reader(nh_);
   ModelParams params;
@@ -59,19 +60,60 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh)
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", kOutputQueue);
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", kOutputQueue);
   clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", kOutputQueue);
+
+  diagnostics_.setHardwareID("diffbot_sim");
+  expected_odom_rate_ = settings.odom_rate;
+  odom_frequency_ = std::make_unique<diagnostic_updater::HeaderlessTopicDiagnostic>(
+      "odom", diagnostics_,
+      diagnostic_updater::FrequencyStatusParam(&expected_odom_rate_, &expected_odom_rate_, kRateTolerance));
+  diagnostics_.add("wheel command", this, &SimNode::commandDiagnostics);
   ROS_INFO("diffbot_sim: r=%.4f m, L=%.4f m, m=%.3f kg, J=%.3g kg m^2, max acceleration %.2f m/s^2; "
            "physics %.0f Hz, odom %.0f Hz, realtime_factor %g",
            params.wheel_radius, params.wheel_separation, params.totalMass(), params.totalInertia(),
            params.maxLinearAcceleration(), settings.physics_rate, settings.odom_rate, settings.realtime_factor);
 }
 
-void SimNode::wheelCommandCallback(const diffbot_msgs::WheelVelocities::ConstPtr& msg)
+void SimNode::wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event)
 {
-  if (!simulator_->commandWheels({ msg->right, msg->left }))
+  const auto& msg = event.getMessage();
+  switch (simulator_->commandWheels({ msg->right, msg->left }, event.getPublisherName()))
   {
-    ROS_WARN_THROTTLE(kWarnPeriod, "diffbot_sim: refused wheel_cmd with a non-finite value (right=%g, left=%g); "
-                      "keeping the last valid command", msg->right, msg->left);
+    case CommandResult::kAccepted:
+      break;
+    case CommandResult::kNonFinite:
+      ROS_WARN_THROTTLE(kWarnPeriod, "diffbot_sim: refused wheel_cmd with a non-finite value (right=%g, left=%g) "
+                        "from %s; keeping the last valid command", msg->right, msg->left,
+                        event.getPublisherName().c_str());
+      break;
+    case CommandResult::kConflict:
+      ROS_ERROR_THROTTLE(kWarnPeriod, "diffbot_sim: wheel_cmd comes from more than one node (%s); braking and "
+                         "refusing every wheel command until only one node commands",
+                         simulator_->recentSources().c_str());
+      break;
   }
+}
+
+void SimNode::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  const double age = simulator_->commandAge();
+  if (simulator_->conflict())
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "several nodes publish wheel_cmd: braking");
+  }
+  else if (simulator_->watchdogActive())
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no recent command: references zero (watchdog)");
+  }
+  else
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "commanded");
+  }
+  status.add("command age [s]", age);
+  status.add("command_timeout [s]", simulator_->settings().command_timeout);
+  status.add("sources", simulator_->recentSources());
+  const WheelSpeeds ref = simulator_->model().wheelReferences();
+  status.add("reference right [rad/s]", ref.right);
+  status.add("reference left [rad/s]", ref.left);
 }
 
 void SimNode::twistCommandCallback(const geometry_msgs::Twist::ConstPtr& msg)
@@ -148,6 +190,7 @@ void SimNode::publish()
   joints.velocity = { speeds.left, speeds.right };
   joints.effort = { r * forces.left, r * forces.right };  // tau = r F [N m]
   joint_state_pub_.publish(joints);
+  odom_frequency_->tick();
 }
 
 void SimNode::logWatchdogTransitions()
@@ -175,6 +218,7 @@ int SimNode::run()
     simulator_->advancePeriod();
     logWatchdogTransitions();
     publish();
+    diagnostics_.update();
     if (settings.realtime_factor > 0.0)
     {
       const double wall_due = (simulator_->time() - sim_start) / settings.realtime_factor;

@@ -1,6 +1,7 @@
 #include "diffbot_sim/simulator.h"
 
 #include <cmath>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -74,6 +75,54 @@ bool Simulator::commandWheels(const WheelSpeeds& reference)
   return true;
 }
 
+CommandResult Simulator::commandWheels(const WheelSpeeds& reference, const std::string& source)
+{
+  if (!std::isfinite(reference.right) || !std::isfinite(reference.left))
+  {
+    return CommandResult::kNonFinite;
+  }
+  forgetOldSources();
+  source_times_[source] = time();
+  if (conflict())
+  {
+    clearCommand();
+    return CommandResult::kConflict;
+  }
+  commandWheels(reference);
+  return CommandResult::kAccepted;
+}
+
+void Simulator::forgetOldSources()
+{
+  for (auto it = source_times_.begin(); it != source_times_.end();)
+  {
+    it = (time() - it->second >= settings_.command_timeout) ? source_times_.erase(it) : std::next(it);
+  }
+}
+
+bool Simulator::conflict() const
+{
+  size_t recent = 0;
+  for (const auto& entry : source_times_)
+  {
+    recent += (time() - entry.second < settings_.command_timeout) ? 1 : 0;
+  }
+  return recent > 1;
+}
+
+std::string Simulator::recentSources() const
+{
+  std::string names;
+  for (const auto& entry : source_times_)
+  {
+    if (time() - entry.second < settings_.command_timeout)
+    {
+      names += (names.empty() ? "" : ", ") + entry.first;
+    }
+  }
+  return names;
+}
+
 bool Simulator::commandBody(const BodyVelocity& body)
 {
   if (!std::isfinite(body.v) || !std::isfinite(body.omega))
@@ -123,6 +172,7 @@ void Simulator::reset()
 {
   model_.reset();
   clearCommand();
+  source_times_.clear();
 }
 
 }  // namespace diffbot_sim

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
 #include <diffbot_msgs/SetPose.h>
 #include <diffbot_msgs/WheelVelocities.h>
 #include <geometry_msgs/Twist.h>
@@ -41,12 +43,13 @@ public:
   int run();
 
 private:
-  void wheelCommandCallback(const diffbot_msgs::WheelVelocities::ConstPtr& msg);
+  void wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event);
   void twistCommandCallback(const geometry_msgs::Twist::ConstPtr& msg);
   bool resetService(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   bool setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response);
   void publish();
   void logWatchdogTransitions();
+  void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_;
   std::unique_ptr<Simulator> simulator_;
@@ -63,6 +66,10 @@ private:
   ros::Publisher clock_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   bool watchdog_was_active_ = true;
+
+  diagnostic_updater::Updater diagnostics_;
+  double expected_odom_rate_ = 0.0;  // [Hz], referenced by odom_frequency_
+  std::unique_ptr<diagnostic_updater::HeaderlessTopicDiagnostic> odom_frequency_;
 };
 
 }  // namespace diffbot_sim

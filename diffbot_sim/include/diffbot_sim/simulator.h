@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "diffbot_sim/diff_drive_model.h"
@@ -27,6 +28,14 @@ struct SimSettings
   int stepsPerPeriod() const;
 };
 
+/// \brief What became of a command handed to the simulator.
+enum class CommandResult
+{
+  kAccepted,   ///< stored; the references follow it
+  kNonFinite,  ///< refused: a value was NaN or infinite; the previous command is kept
+  kConflict,   ///< refused: a second source commanded within command_timeout; the robot brakes
+};
+
 /**
  * \brief The ROS-free simulation loop: the model, the latest wheel command, the command watchdog and
  *        the simulated clock. The node calls advancePeriod() and publishes what it reads back.
@@ -49,6 +58,22 @@ public:
    * \return false when a value is not finite: the command is refused and the previous one kept
    */
   bool commandWheels(const WheelSpeeds& reference);
+
+  /**
+   * \brief Stores a wheel command from a named source (the publishing node), applying the
+   *        single-commander policy: when two sources have commanded within command_timeout of each
+   *        other, every command is refused and the references drop to zero until only one source
+   *        has been heard for command_timeout.
+   * \param reference omega_Rref, omega_Lref [rad/s]
+   * \param source name of the commanding node
+   */
+  CommandResult commandWheels(const WheelSpeeds& reference, const std::string& source);
+
+  /// \brief Names of the sources heard within command_timeout, comma separated.
+  std::string recentSources() const;
+
+  /// \brief True while commands are refused because two sources command at once.
+  bool conflict() const;
 
   /**
    * \brief Stores a body-velocity command (teleop), turned into wheel references by eq 2-3.
@@ -89,6 +114,7 @@ public:
 
 private:
   void applyWatchdog();
+  void forgetOldSources();
 
   DiffDriveModel model_;
   SimSettings settings_;
@@ -99,6 +125,7 @@ private:
   double command_time_ = 0.0;
   WheelSpeeds command_;
   bool watchdog_active_ = true;
+  std::map<std::string, double> source_times_;  // last command time per source [s, sim]
 };
 
 }  // namespace diffbot_sim

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Benchmarks: Google Benchmark of the model library, and the simulator node's wall time per
+# simulated second at realtime_factor 0 (as fast as it can). Results: results/bench_model.json.
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ws="${DIFFBOT_WS:-$root/build/ws}"
+out="${BENCH_RESULTS:-$root/results}"
+mkdir -p "$out"
+# shellcheck disable=SC1091
+source "$ws/devel/setup.bash"
+bench="$ws/devel/lib/diffbot_sim/bench_diff_drive_model"
+[ -x "$bench" ] || { echo "bench: $bench not built (CATKIN_ENABLE_TESTING=ON builds it)"; exit 1; }
+taskset -c 0 "$bench" --benchmark_out="$out/bench_model.json" --benchmark_out_format=json ${BENCH_ARGS:-}
+"$root/tools/sim_speed.sh"

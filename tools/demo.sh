@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The paper's four-point experiment, headless: runs four_points.launch, checks summary.csv,
+# draws the figures. Usage: tools/demo.sh <results_dir> [extra roslaunch args, e.g. record:=true]
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+ws="${DIFFBOT_WS:-$root/build/ws}"
+results="$(mkdir -p "${1:-$root/results}" && cd "${1:-$root/results}" && pwd)"
+shift || true
+# shellcheck disable=SC1091
+source "$ws/devel/setup.bash"
+rm -f "$results"/goal_*.csv "$results/summary.csv"
+
+echo "demo: four-point experiment (A, B, C, D), results in $results"
+start_ms=$(($(date +%s%N) / 1000000))
+# roslaunch starts its own master when none is running.
+roslaunch diffbot_bringup four_points.launch results_dir:="$results" "$@" >"$results/roslaunch.log" 2>&1
+end_ms=$(($(date +%s%N) / 1000000))
+
+if [ ! -s "$results/summary.csv" ]; then
+  tail -n 40 "$results/roslaunch.log"
+  echo "demo: FAILED, no summary.csv (log: $results/roslaunch.log)"
+  exit 1
+fi
+grep -E 'scenario|goal ' "$results/roslaunch.log" | sed 's/\x1b\[[0-9;]*m//g' | grep -v '^\s*$' || true
+echo "demo: roslaunch wall time $(((end_ms - start_ms) / 1000)).$(((end_ms - start_ms) % 1000 / 100)) s (start-up included)"
+/usr/bin/python3 "$root/diffbot_bringup/scripts/plot_results.py" "$results" || { echo "demo: plotting failed"; exit 1; }
+/usr/bin/python3 - "$results/summary.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+for r in rows:
+    print(f"  goal {r['goal']}: reached={r['reached']} time={float(r['time_to_reach']):.2f} s "
+          f"position error={1000*float(r['position_error']):.2f} mm yaw error={float(r['yaw_error']):.4f} rad "
+          f"min v={float(r['min_v']):.3f} m/s")
+ok = rows and all(r['reached'] == '1' for r in rows)
+print('demo: all goals reached' if ok else 'demo: NOT every goal was reached')
+sys.exit(0 if ok else 1)
+PY
+rc=$?
+echo "demo: CSVs, summary.csv and figures (fig6_paths.png, fig7_pose_A.png, fig8_velocities_A.png) are in $results"
+exit $rc
