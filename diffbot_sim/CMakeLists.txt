@@ -74,7 +74,6 @@ if(CATKIN_ENABLE_TESTING)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_executable(bench_diff_drive_model test/bench_diff_drive_model.cpp)
-    target_compile_options(bench_diff_drive_model PRIVATE -O2)
     target_link_libraries(bench_diff_drive_model diffbot_sim_core benchmark::benchmark)
     if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
       message(WARNING "diffbot_sim: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release: "

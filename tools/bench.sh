@@ -3,6 +3,9 @@
 # simulated second at realtime_factor 0 (as fast as it can). Results: results/bench_model.json.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
+# and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
+export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
 out="${BENCH_RESULTS:-$root/results}"
 mkdir -p "$out"

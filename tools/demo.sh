@@ -3,6 +3,9 @@
 # draws the figures. Usage: tools/demo.sh <results_dir> [extra roslaunch args, e.g. record:=true]
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
+# and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
+export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
 results="$(mkdir -p "${1:-$root/results}" && cd "${1:-$root/results}" && pwd)"
 shift || true

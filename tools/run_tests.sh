@@ -3,6 +3,9 @@
 # rostests, then prints "N passed, N failed" counted from the JUnit XML results.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
+# and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
+export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
 results="$ws/build/test_results"
 # shellcheck disable=SC1091

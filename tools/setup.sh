@@ -5,6 +5,9 @@
 #   SKIP_INSTALL=1 tools/setup.sh   build only
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
+# and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
+export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
 read -r -a packages <<<"${DIFFBOT_PACKAGES:-diffbot_msgs diffbot_sim diffbot_control diffbot_bringup}"
 

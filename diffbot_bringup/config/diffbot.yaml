@@ -30,7 +30,8 @@ com_offset: -0.02
 wheel_loop_gain: 2.0
 # F_max [N]: traction force of one wheel at saturation. Motor continuous torque
 #   ~0.05 N m at the wheel: 0.05 / 0.033 = 1.5 N (below the friction limit
-#   mu m g / 3 ~ 2.6 N per wheel). Maximum acceleration 2 F_max / m = 3.0 m/s^2.
+#   mu m g / 3 ~ 2.6 N per wheel). Maximum acceleration 2 F_max / m = 3.0 m/s^2
+#   (2 F_max / (m + 2 J_w / r^2) = 2.53 m/s^2 once the wheels' own inertia is counted).
 max_traction_force: 1.5
 
 # ---- posture controller (paper section III) -------------------------------------------

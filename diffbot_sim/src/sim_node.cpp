@@ -21,6 +21,7 @@ constexpr double kPoseCovariance = 1e-9; ///< diagonal covariance of the exact p
 constexpr double kTwistCovariance = 1e-9;///< diagonal covariance of the exact twist [(m/s)^2, (rad/s)^2]
 /// Behind the wall-clock schedule by more than this many periods: drop the backlog, do not sprint [-].
 constexpr double kMaxLagPeriods = 10.0;
+constexpr double kLockstepPoll = 0.001;  ///< longest block of one callback wait in lockstep [s, wall]
 constexpr double kRateTolerance = 0.1;   ///< accepted relative deviation of the odom rate (diagnostics) [-]
 const char* const kLeftJoint = "left_wheel_joint";
 const char* const kRightJoint = "right_wheel_joint";
@@ -36,6 +37,9 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh), diag
   reader.readDouble("odom_rate", settings.odom_rate);
   reader.readDouble("command_timeout", settings.command_timeout);
   reader.readDouble("realtime_factor", settings.realtime_factor);
+  reader.readDouble("control_rate", settings.control_rate);
+  reader.readBool("lockstep", settings.lockstep, false);
+  reader.readDouble("lockstep_timeout", settings.lockstep_timeout, settings.lockstep_timeout);
   if (reader.ok())
   {
     reader.fail(settings.validate());
@@ -67,27 +71,40 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh), diag
       "odom", diagnostics_,
       diagnostic_updater::FrequencyStatusParam(&expected_odom_rate_, &expected_odom_rate_, kRateTolerance));
   diagnostics_.add("wheel command", this, &SimNode::commandDiagnostics);
-  ROS_INFO("diffbot_sim: r=%.4f m, L=%.4f m, m=%.3f kg, J=%.3g kg m^2, max acceleration %.2f m/s^2; "
-           "physics %.0f Hz, odom %.0f Hz, realtime_factor %g",
+  ROS_INFO("diffbot_sim: r=%.4f m, L=%.4f m, m=%.3f kg, J=%.3g kg m^2, acceleration bound 2F_max/m %.2f m/s^2 "
+           "(%.2f with the wheel inertia); "
+           "physics %.0f Hz, odom %.0f Hz, realtime_factor %g%s",
            params.wheel_radius, params.wheel_separation, params.totalMass(), params.totalInertia(),
-           params.maxLinearAcceleration(), settings.physics_rate, settings.odom_rate, settings.realtime_factor);
+           params.maxLinearAcceleration(),
+           2.0 * params.max_traction_force / params.effectiveMass(), settings.physics_rate, settings.odom_rate, settings.realtime_factor,
+           settings.lockstep ? ", lockstep with the controller" : "");
 }
 
 void SimNode::wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event)
 {
   const auto& msg = event.getMessage();
-  switch (simulator_->commandWheels({ msg->right, msg->left }, event.getPublisherName()))
+  const CommandResult result = simulator_->commandWheels({ msg->right, msg->left }, event.getPublisherName());
+  if (result == CommandResult::kAccepted)
+  {
+    last_command_stamp_ = msg->header.stamp;
+  }
+  reportCommandResult(result, "wheel_cmd", msg->right, msg->left, event.getPublisherName());
+}
+
+void SimNode::reportCommandResult(CommandResult result, const char* topic, double first, double second,
+                                  const std::string& publisher)
+{
+  switch (result)
   {
     case CommandResult::kAccepted:
       break;
     case CommandResult::kNonFinite:
-      ROS_WARN_THROTTLE(kWarnPeriod, "diffbot_sim: refused wheel_cmd with a non-finite value (right=%g, left=%g) "
-                        "from %s; keeping the last valid command", msg->right, msg->left,
-                        event.getPublisherName().c_str());
+      ROS_WARN_THROTTLE(kWarnPeriod, "diffbot_sim: refused %s with a non-finite value (%g, %g) from %s; "
+                        "keeping the last valid command", topic, first, second, publisher.c_str());
       break;
     case CommandResult::kConflict:
-      ROS_ERROR_THROTTLE(kWarnPeriod, "diffbot_sim: wheel_cmd comes from more than one node (%s); braking and "
-                         "refusing every wheel command until only one node commands",
+      ROS_ERROR_THROTTLE(kWarnPeriod, "diffbot_sim: wheel_cmd/cmd_vel come from more than one node (%s); braking "
+                         "and refusing every command until only one node commands",
                          simulator_->recentSources().c_str());
       break;
   }
@@ -116,13 +133,11 @@ void SimNode::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& st
   status.add("reference left [rad/s]", ref.left);
 }
 
-void SimNode::twistCommandCallback(const geometry_msgs::Twist::ConstPtr& msg)
+void SimNode::twistCommandCallback(const ros::MessageEvent<const geometry_msgs::Twist>& event)
 {
-  if (!simulator_->commandBody({ msg->linear.x, msg->angular.z }))
-  {
-    ROS_WARN_THROTTLE(kWarnPeriod, "diffbot_sim: refused cmd_vel with a non-finite value (linear.x=%g, "
-                      "angular.z=%g); keeping the last valid command", msg->linear.x, msg->angular.z);
-  }
+  const auto& msg = event.getMessage();
+  reportCommandResult(simulator_->commandBody({ msg->linear.x, msg->angular.z }, event.getPublisherName()),
+                      "cmd_vel", msg->linear.x, msg->angular.z, event.getPublisherName());
 }
 
 bool SimNode::resetService(std_srvs::Empty::Request& /*request*/, std_srvs::Empty::Response& /*response*/)
@@ -204,6 +219,28 @@ void SimNode::logWatchdogTransitions()
   watchdog_was_active_ = active;
 }
 
+void SimNode::waitForLockstepCommand(ros::CallbackQueue& queue)
+{
+  // Without a commander there is nothing to wait for (the watchdog keeps the robot at rest).
+  if (wheel_cmd_sub_.getNumPublishers() == 0)
+  {
+    return;
+  }
+  const ros::Time tick(simulator_->time());
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(simulator_->settings().lockstep_timeout);
+  while (ros::ok() && last_command_stamp_ < tick)
+  {
+    if (ros::WallTime::now() > deadline)
+    {
+      ROS_WARN_THROTTLE(kWarnPeriod, "diffbot_sim: lockstep: no wheel_cmd stamped %.3f s within %.3f s (wall); "
+                        "going on, the watchdog stops the robot if commands stay away",
+                        tick.toSec(), simulator_->settings().lockstep_timeout);
+      return;
+    }
+    queue.callAvailable(ros::WallDuration(kLockstepPoll));
+  }
+}
+
 int SimNode::run()
 {
   const SimSettings& settings = simulator_->settings();
@@ -219,6 +256,10 @@ int SimNode::run()
     logWatchdogTransitions();
     publish();
     diagnostics_.update();
+    if (settings.lockstep && simulator_->atControlTick())
+    {
+      waitForLockstepCommand(*queue);
+    }
     if (settings.realtime_factor > 0.0)
     {
       const double wall_due = (simulator_->time() - sim_start) / settings.realtime_factor;

@@ -12,6 +12,13 @@ namespace
 /// Largest relative mismatch accepted for physics_rate / odom_rate being an integer [-].
 constexpr double kRateRatioTolerance = 1e-9;
 
+/// True when numerator / denominator is an integer >= 1 (both > 0).
+bool isIntegerMultiple(double numerator, double denominator)
+{
+  const double ratio = numerator / denominator;
+  return ratio >= 1.0 - kRateRatioTolerance && std::abs(ratio - std::round(ratio)) <= kRateRatioTolerance * ratio;
+}
+
 std::string invalid(const char* key, double value, const char* rule)
 {
   std::ostringstream msg;
@@ -30,8 +37,7 @@ std::string SimSettings::validate() const
   {
     return invalid("odom_rate", odom_rate, "it must be a finite number > 0");
   }
-  const double ratio = physics_rate / odom_rate;
-  if (ratio < 1.0 || std::abs(ratio - std::round(ratio)) > kRateRatioTolerance * ratio)
+  if (!isIntegerMultiple(physics_rate, odom_rate))
   {
     return invalid("odom_rate", odom_rate, "physics_rate must be an integer multiple of it");
   }
@@ -43,12 +49,29 @@ std::string SimSettings::validate() const
   {
     return invalid("realtime_factor", realtime_factor, "it must be a finite number >= 0 (0: as fast as possible)");
   }
+  if (!std::isfinite(control_rate) || control_rate <= 0.0)
+  {
+    return invalid("control_rate", control_rate, "it must be a finite number > 0");
+  }
+  if (lockstep && !isIntegerMultiple(odom_rate, control_rate))
+  {
+    return invalid("control_rate", control_rate, "in lockstep, odom_rate must be an integer multiple of it");
+  }
+  if (!std::isfinite(lockstep_timeout) || lockstep_timeout <= 0.0)
+  {
+    return invalid("lockstep_timeout", lockstep_timeout, "it must be a finite number > 0");
+  }
   return {};
 }
 
 int SimSettings::stepsPerPeriod() const
 {
   return static_cast<int>(std::lround(physics_rate / odom_rate));
+}
+
+int SimSettings::periodsPerControlPeriod() const
+{
+  return lockstep ? static_cast<int>(std::lround(odom_rate / control_rate)) : 1;
 }
 
 Simulator::Simulator(const ModelParams& params, const SimSettings& settings) : model_(params), settings_(settings)
@@ -123,6 +146,12 @@ std::string Simulator::recentSources() const
   return names;
 }
 
+CommandResult Simulator::commandBody(const BodyVelocity& body, const std::string& source)
+{
+  const ModelParams& p = model_.params();
+  return commandWheels(wheelSpeedsFromBody(body, p.wheel_radius, p.wheel_separation), source);
+}
+
 bool Simulator::commandBody(const BodyVelocity& body)
 {
   if (!std::isfinite(body.v) || !std::isfinite(body.omega))
@@ -155,6 +184,7 @@ void Simulator::advancePeriod()
     model_.step(dt_);
     ++steps_;
   }
+  ++periods_;
   applyWatchdog();
 }
 

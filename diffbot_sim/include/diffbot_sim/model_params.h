@@ -41,7 +41,12 @@ struct ModelParams
   /// \brief Inertia seen by the rotational dynamics, J + L^2 J_w / (2 r^2) (eq 15) [kg m^2].
   double effectiveInertia() const;
 
-  /// \brief Largest linear acceleration the saturated motors give from rest, 2 F_max / m [m/s^2].
+  /**
+   * \brief Acceleration bound of the saturated motors, 2 F_max / m [m/s^2].
+   *
+   * It ignores the wheels' own inertia; the model's real acceleration from rest is
+   * 2 F_max / effectiveMass() (eq 14), a little lower.
+   */
   double maxLinearAcceleration() const;
 };
 

@@ -23,6 +23,8 @@ namespace diffbot_sim
  *        once per odom period, paced at realtime_factor against the wall clock.
  *
  * The node is the clock: it stamps everything with its own simulated time and publishes /clock.
+ * In lockstep it stops at every control period until a wheel_cmd stamped with that period's time
+ * has arrived (or lockstep_timeout passes), so a closed-loop run is the same at any speed.
  */
 class SimNode
 {
@@ -44,11 +46,14 @@ public:
 
 private:
   void wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event);
-  void twistCommandCallback(const geometry_msgs::Twist::ConstPtr& msg);
+  void twistCommandCallback(const ros::MessageEvent<const geometry_msgs::Twist>& event);
+  void reportCommandResult(CommandResult result, const char* topic, double first, double second,
+                           const std::string& publisher);
   bool resetService(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   bool setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response);
   void publish();
   void logWatchdogTransitions();
+  void waitForLockstepCommand(ros::CallbackQueue& queue);
   void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_;
@@ -66,6 +71,7 @@ private:
   ros::Publisher clock_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   bool watchdog_was_active_ = true;
+  ros::Time last_command_stamp_;  // header stamp of the last accepted wheel_cmd [sim time]
 
   diagnostic_updater::Updater diagnostics_;
   double expected_odom_rate_ = 0.0;  // [Hz], referenced by odom_frequency_

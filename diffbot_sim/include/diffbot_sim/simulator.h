@@ -16,16 +16,23 @@ struct SimSettings
   double odom_rate = 100.0;       ///< publication rate of odom, TF, joint_states, /clock [Hz]
   double command_timeout = 0.5;   ///< watchdog: references drop to zero after this [s, sim time]
   double realtime_factor = 1.0;   ///< simulated seconds per wall second; 0 = as fast as possible [-]
+  bool lockstep = false;          ///< wait for the controller's command at every control period
+  double control_rate = 50.0;     ///< controller rate; the lockstep period is 1 / control_rate [Hz]
+  double lockstep_timeout = 1.0;  ///< longest wait for a lockstep command before going on [s, wall]
 
   /**
    * \brief Checks the settings: rates finite and > 0, physics_rate an integer multiple of odom_rate,
-   *        command_timeout finite and > 0, realtime_factor finite and >= 0.
+   *        command_timeout finite and > 0, realtime_factor finite and >= 0; in lockstep also
+   *        odom_rate an integer multiple of control_rate and lockstep_timeout finite and > 0.
    * \return empty when valid, otherwise one line naming the key and the value
    */
   std::string validate() const;
 
   /// \brief Physics steps per publication period (physics_rate / odom_rate) [-].
   int stepsPerPeriod() const;
+
+  /// \brief Publication periods per control period (odom_rate / control_rate) [-].
+  int periodsPerControlPeriod() const;
 };
 
 /// \brief What became of a command handed to the simulator.
@@ -82,11 +89,20 @@ public:
    */
   bool commandBody(const BodyVelocity& body);
 
+  /**
+   * \brief Body-velocity command from a named source, under the same single-commander policy as
+   *        commandWheels(reference, source): a teleop node and a controller are two commanders.
+   */
+  CommandResult commandBody(const BodyVelocity& body, const std::string& source);
+
   /// \brief Forgets the command: references zero until the next command.
   void clearCommand();
 
   /// \brief Advances one publication period (stepsPerPeriod() RK4 steps), applying the watchdog.
   void advancePeriod();
+
+  /// \brief True when the period just simulated ended on a control period boundary (lockstep wait point).
+  bool atControlTick() const { return periods_ % settings_.periodsPerControlPeriod() == 0; }
 
   /// \brief Simulated time since start [s].
   double time() const { return static_cast<double>(steps_) * dt_; }
@@ -121,6 +137,7 @@ private:
   double dt_;
   int steps_per_period_;
   std::uint64_t steps_ = 0;
+  std::uint64_t periods_ = 0;
   bool has_command_ = false;
   double command_time_ = 0.0;
   WheelSpeeds command_;

@@ -1,0 +1,70 @@
+// Micro-benchmarks of the model library (Google Benchmark). Built with the package, never run by the
+// tests. Run: devel/lib/diffbot_sim/bench_diff_drive_model [--benchmark_repetitions=N]
+
+#include <benchmark/benchmark.h>
+
+#include "default_params.h"
+#include "diffbot_sim/diff_drive_model.h"
+#include "diffbot_sim/simulator.h"
+
+namespace
+{
+using diffbot_sim::DiffDriveModel;
+using diffbot_sim::Simulator;
+using diffbot_sim::WheelSpeeds;
+using diffbot_sim::test::defaultParams;
+using diffbot_sim::test::defaultSettings;
+
+constexpr double kStep = 1e-3;            ///< the node's physics step (physics_rate 1000 Hz) [s]
+constexpr int kStepsPerSecond = 1000;     ///< steps in one simulated second at that rate [-]
+/// A curving command the loop can follow (unsaturated once settled) [rad/s].
+constexpr WheelSpeeds kCommand{ 4.0, 3.0 };
+
+/// One RK4 step of the model.
+void BM_ModelStep(benchmark::State& state)
+{
+  DiffDriveModel model(defaultParams());
+  model.setWheelReferences(kCommand);
+  for (auto _ : state)
+  {
+    model.step(kStep);
+    benchmark::DoNotOptimize(model);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ModelStep);
+
+/// One simulated second at physics_rate 1000 Hz: what the node does per simulated second.
+void BM_SimulatedSecond(benchmark::State& state)
+{
+  DiffDriveModel model(defaultParams());
+  model.setWheelReferences(kCommand);
+  for (auto _ : state)
+  {
+    for (int i = 0; i < kStepsPerSecond; ++i)
+    {
+      model.step(kStep);
+    }
+    benchmark::DoNotOptimize(model);
+  }
+  state.SetItemsProcessed(state.iterations() * kStepsPerSecond);
+}
+BENCHMARK(BM_SimulatedSecond)->Unit(benchmark::kMicrosecond);
+
+/// One publication period of the simulator (10 steps with the watchdog), the command refreshed.
+void BM_SimulatorPeriod(benchmark::State& state)
+{
+  Simulator sim(defaultParams(), defaultSettings());
+  for (auto _ : state)
+  {
+    sim.commandWheels(kCommand);
+    sim.advancePeriod();
+    benchmark::DoNotOptimize(sim);
+  }
+  state.SetItemsProcessed(state.iterations() * defaultSettings().stepsPerPeriod());
+}
+BENCHMARK(BM_SimulatorPeriod);
+
+}  // namespace
+
+BENCHMARK_MAIN();

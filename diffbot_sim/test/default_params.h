@@ -1,0 +1,46 @@
+#pragma once
+
+#include "diffbot_sim/model_params.h"
+#include "diffbot_sim/simulator.h"
+
+namespace diffbot_sim
+{
+namespace test
+{
+
+/**
+ * \brief The default robot of the project.
+ *
+ * These numbers mirror diffbot_bringup/config/diffbot.yaml (the one source of truth); keep the two in
+ * sync. The tests use them so that what they check is the robot the nodes simulate.
+ */
+inline ModelParams defaultParams()
+{
+  ModelParams p;
+  p.wheel_radius = 0.033;             // r [m]
+  p.wheel_separation = 0.160;         // L [m]
+  p.chassis_mass = 0.85;              // m_c [kg]
+  p.wheel_mass = 0.075;               // m_w [kg]
+  p.chassis_inertia = 0.003593;       // J_c [kg m^2]
+  p.wheel_inertia = 1.0e-4;           // J_w [kg m^2]
+  p.wheel_inertia_diameter = 2.31e-5; // J_m [kg m^2]
+  p.com_offset = -0.02;               // d [m]
+  p.wheel_loop_gain = 2.0;            // K_in [N s/rad]
+  p.max_traction_force = 1.5;         // F_max [N]
+  return p;
+}
+
+/// \brief The simulator keys of diffbot_bringup/config/diffbot.yaml (mirrored, keep in sync).
+inline SimSettings defaultSettings()
+{
+  SimSettings s;
+  s.physics_rate = 1000.0;   // [Hz]
+  s.odom_rate = 100.0;       // [Hz]
+  s.command_timeout = 0.5;   // [s]
+  s.realtime_factor = 1.0;   // [-]
+  s.control_rate = 50.0;     // [Hz] (the controller's key, shared for lockstep)
+  return s;
+}
+
+}  // namespace test
+}  // namespace diffbot_sim
