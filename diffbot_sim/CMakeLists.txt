@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   rosgraph_msgs
   roscpp
   sensor_msgs
+  std_msgs
   std_srvs
   tf2
   tf2_geometry_msgs
@@ -48,7 +49,14 @@ add_executable(diffbot_sim_node
 target_link_libraries(diffbot_sim_node diffbot_sim_core diffbot_sim_params ${catkin_LIBRARIES})
 add_dependencies(diffbot_sim_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS diffbot_sim_core diffbot_sim_params diffbot_sim_node
+# Measurement tools: roscpp round trip between two processes, and the achieved real-time factor.
+add_executable(ping_pong src/tools/ping_pong.cpp)
+target_link_libraries(ping_pong ${catkin_LIBRARIES})
+add_executable(rtf_meter src/tools/rtf_meter.cpp)
+target_link_libraries(rtf_meter ${catkin_LIBRARIES})
+add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS diffbot_sim_core diffbot_sim_params diffbot_sim_node ping_pong rtf_meter
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
