@@ -10,7 +10,7 @@ ws="${DIFFBOT_WS:-$root/build/ws}"
 out="${BENCH_RESULTS:-$root/results}"
 mkdir -p "$out"
 # shellcheck disable=SC1091
-source "$ws/devel/setup.bash"
+set +u; source "$ws/devel/setup.bash"; set -u
 bench="$ws/devel/lib/diffbot_sim/bench_diff_drive_model"
 [ -x "$bench" ] || { echo "bench: $bench not built (CATKIN_ENABLE_TESTING=ON builds it)"; exit 1; }
 taskset -c 0 "$bench" --benchmark_out="$out/bench_model.json" --benchmark_out_format=json ${BENCH_ARGS:-}

@@ -10,7 +10,7 @@ ws="${DIFFBOT_WS:-$root/build/ws}"
 results="$(mkdir -p "${1:-$root/results}" && cd "${1:-$root/results}" && pwd)"
 shift || true
 # shellcheck disable=SC1091
-source "$ws/devel/setup.bash"
+set +u; source "$ws/devel/setup.bash"; set -u
 rm -f "$results"/goal_*.csv "$results/summary.csv"
 
 echo "demo: four-point experiment (A, B, C, D), results in $results"

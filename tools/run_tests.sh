@@ -9,7 +9,7 @@ export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
 results="$ws/build/test_results"
 # shellcheck disable=SC1091
-source "$ws/devel/setup.bash"
+set +u; source "$ws/devel/setup.bash"; set -u
 rm -rf "$results"
 mkdir -p "$results/lint"
 

@@ -4,7 +4,7 @@
      Send a goal: rostopic pub <ns>/goal geometry_msgs/PoseStamped ..., the go_to_pose action,
      or rviz's 2D Nav Goal. -->
 <launch>
-  <arg name="ns" default="" doc="robot namespace (empty: global); topics and TF live inside it"/>
+  <arg name="ns" default="/" doc="robot namespace (/: global); topics and TF live inside it"/>
   <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
   <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
   <arg name="rviz" default="false" doc="open rviz with rviz/diffbot.rviz"/>

@@ -2,7 +2,7 @@
 <!-- The simulator alone: loads the robot's YAML into its namespace and runs diffbot_sim_node,
      which publishes odom, TF odom->base_link, joint_states and /clock. -->
 <launch>
-  <arg name="ns" default="" doc="robot namespace (empty: global); topics and TF live inside it"/>
+  <arg name="ns" default="/" doc="robot namespace (/: global); topics and TF live inside it"/>
   <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
   <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
   <arg name="rviz" default="false" doc="open rviz (diffbot.launch draws the full scene)"/>

@@ -1,0 +1,498 @@
+#include "diffbot_bringup/scenario_runner.h"
+
+#include <diffbot_msgs/SetPose.h>
+#include <diffbot_sim/param_reader.h>
+#include <ros/callback_queue.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <system_error>
+
+namespace diffbot_bringup
+{
+namespace
+{
+
+/// Wall-clock deadline for the simulator, its services and the action server to appear [s].
+constexpr double kStartupTimeout = 60.0;
+/// Wall-clock deadline for the odometry to show the start pose after set_pose [s].
+constexpr double kResetTimeout = 10.0;
+/// Wait between two attempts of a failed set_pose call [s, wall].
+constexpr double kServiceRetryPeriod = 0.1;
+/// Wall-clock deadline for the controller to confirm a cancelled goal [s].
+constexpr double kCancelTimeout = 5.0;
+/// The wall-clock guard of a goal is kWallGuardFactor * time_limit / realtime_factor plus this [s].
+constexpr double kWallGuardMargin = 10.0;
+/// Safety factor of the wall-clock guard over the goal's time limit at the realtime factor [-].
+constexpr double kWallGuardFactor = 2.0;
+/// A goal is abandoned when the simulated clock has not moved for this long [s, wall].
+constexpr double kClockStallTimeout = 5.0;
+/// Longest wait for callbacks in one poll of spinUntil() [s, wall].
+constexpr double kPollPeriod = 0.001;
+/// Odometry matches the start pose when the position is this close [m] ...
+constexpr double kStartPositionTolerance = 1e-4;
+/// ... the yaw this close [rad] ...
+constexpr double kStartYawTolerance = 1e-3;
+/// ... and the body velocities below this [m/s] and [rad/s].
+constexpr double kRestVelocityTolerance = 1e-3;
+/// The controller's rho [m] and yaw_error [rad] must match the start pose to this after a reset.
+constexpr double kControllerStartTolerance = 1e-3;
+/// A controller_state belongs to the goal being run when its goal position is this close [m].
+constexpr double kGoalMatchTolerance = 1e-6;
+/// Subscriber queue of the sampled topics: covers the odometry between two polls at any
+/// realtime factor (100 Hz odometry at 100x gives 10 messages per wall ms) [messages].
+constexpr uint32_t kQueueSize = 1000;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+ScenarioRunner::ScenarioRunner(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+  : nh_(nh), private_nh_(private_nh)
+{
+}
+
+bool ScenarioRunner::readParameters()
+{
+  diffbot_sim::ParamReader priv(private_nh_);
+  priv.readString("scenario", scenario_path_, "");
+  priv.readString("results_dir", results_dir_, "results");
+  if (priv.ok() && scenario_path_.empty())
+  {
+    priv.fail("parameter '" + private_nh_.resolveName("scenario") +
+              "' is missing: set it to a scenario YAML file (e.g. diffbot_bringup/config/four_points.yaml)");
+  }
+  if (priv.ok() && results_dir_.empty())
+  {
+    priv.fail("parameter '" + private_nh_.resolveName("results_dir") + "' is empty");
+  }
+  if (!priv.ok())
+  {
+    ROS_FATAL_STREAM("scenario_runner: " << priv.error());
+    return false;
+  }
+
+  diffbot_sim::ParamReader shared(nh_);
+  shared.readDouble("wheel_radius", wheel_radius_);
+  shared.readDouble("wheel_separation", wheel_separation_);
+  shared.readDouble("realtime_factor", realtime_factor_, 1.0);
+  if (shared.ok() && (wheel_radius_ <= 0.0 || wheel_separation_ <= 0.0 || realtime_factor_ < 0.0))
+  {
+    shared.fail("parameters '" + nh_.resolveName("wheel_radius") + "', '" + nh_.resolveName("wheel_separation") +
+                "' must be positive and '" + nh_.resolveName("realtime_factor") + "' not negative");
+  }
+  if (!shared.ok())
+  {
+    ROS_FATAL_STREAM("scenario_runner: " << shared.error());
+    return false;
+  }
+
+  return true;
+}
+
+bool ScenarioRunner::loadScenario()
+{
+  const std::string error = loadScenarioFile(scenario_path_, scenario_);
+  if (!error.empty())
+  {
+    ROS_FATAL_STREAM("scenario_runner: " << error);
+    return false;
+  }
+  return true;
+}
+
+bool ScenarioRunner::prepareResultsDir()
+{
+  std::error_code ec;
+  std::filesystem::create_directories(results_dir_, ec);
+  if (ec)
+  {
+    ROS_FATAL_STREAM("scenario_runner: cannot create results_dir '" << results_dir_ << "': " << ec.message());
+    return false;
+  }
+  results_dir_ = std::filesystem::absolute(results_dir_, ec).lexically_normal().string();
+  // A stale summary from an earlier run must not pass for this run's result.
+  std::filesystem::remove(std::filesystem::path(results_dir_) / kSummaryFileName, ec);
+  if (ec)
+  {
+    ROS_FATAL_STREAM("scenario_runner: cannot remove the old summary in '" << results_dir_ << "': " << ec.message());
+    return false;
+  }
+  return true;
+}
+
+bool ScenarioRunner::spinUntil(const std::function<bool()>& condition, double wall_timeout)
+{
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(wall_timeout);
+  ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
+  while (ros::ok())
+  {
+    queue->callAvailable(ros::WallDuration(kPollPeriod));
+    if (condition())
+    {
+      return true;
+    }
+    if (ros::WallTime::now() > deadline)
+    {
+      return false;
+    }
+  }
+  return false;
+}
+
+bool ScenarioRunner::waitForInterfaces()
+{
+  const auto fail = [](const std::string& what) {
+    ROS_FATAL_STREAM("scenario_runner: " << what << " within " << kStartupTimeout << " s (wall)");
+    return false;
+  };
+  if (!spinUntil([this] { return latest_.odom != nullptr && !ros::Time::now().isZero(); }, kStartupTimeout))
+  {
+    return ros::ok() && fail("no odometry on " + odom_sub_.getTopic() + " and /clock: is diffbot_sim_node running in " +
+                             "this namespace (and use_sim_time set)?");
+  }
+  if (!set_pose_client_.waitForExistence(ros::Duration(kStartupTimeout)))
+  {
+    return ros::ok() && fail("no service " + set_pose_client_.getService() + " (diffbot_sim_node)");
+  }
+  if (!spinUntil([this] { return action_->isServerConnected(); }, kStartupTimeout))
+  {
+    return ros::ok() && fail("no action server " + nh_.resolveName("go_to_pose") + " (posture_controller_node)");
+  }
+  if (!spinUntil([this] { return latest_.state != nullptr; }, kStartupTimeout))
+  {
+    return ros::ok() && fail("no controller state on " + state_sub_.getTopic() + " (posture_controller_node)");
+  }
+  return true;
+}
+
+bool ScenarioRunner::atStartAtRest(const nav_msgs::Odometry& odom) const
+{
+  const Pose2D& start = scenario_.start;
+  const auto& q = odom.pose.pose.orientation;
+  const double yaw = yawFromQuaternion(q.x, q.y, q.z, q.w);
+  return std::hypot(odom.pose.pose.position.x - start.x, odom.pose.pose.position.y - start.y) <=
+             kStartPositionTolerance &&
+         std::abs(diffbot_sim::wrapAngle(yaw - start.yaw)) <= kStartYawTolerance &&
+         std::abs(odom.twist.twist.linear.x) <= kRestVelocityTolerance &&
+         std::abs(odom.twist.twist.angular.z) <= kRestVelocityTolerance;
+}
+
+bool ScenarioRunner::resetToStart(std::string& error)
+{
+  diffbot_msgs::SetPose srv;
+  srv.request.x = scenario_.start.x;
+  srv.request.y = scenario_.start.y;
+  srv.request.yaw = scenario_.start.yaw;
+  // A call can fail transiently (connection set-up): retry until the reset deadline.
+  const ros::WallTime call_deadline = ros::WallTime::now() + ros::WallDuration(kResetTimeout);
+  while (!set_pose_client_.call(srv))
+  {
+    if (!ros::ok() || ros::WallTime::now() > call_deadline)
+    {
+      error = "calls of " + set_pose_client_.getService() + " failed for " + formatNumber(kResetTimeout) + " s";
+      return false;
+    }
+    ROS_WARN_STREAM("scenario_runner: call of " << set_pose_client_.getService() << " failed; retrying in "
+                                                << kServiceRetryPeriod << " s");
+    spinUntil([] { return false; }, kServiceRetryPeriod);
+  }
+  if (!srv.response.success)
+  {
+    error = set_pose_client_.getService() + " refused: " + srv.response.message;
+    return false;
+  }
+  latest_.wheel_ref = MeasuredWheels{};  // set_pose zeroes the simulator's wheel references
+  const size_t count_at_call = latest_.odom_count;
+  ros::Time at_start;
+  const bool odom_ok = spinUntil(
+      [&] {
+        if (latest_.odom_count > count_at_call && atStartAtRest(*latest_.odom))
+        {
+          at_start = latest_.odom->header.stamp;
+          return true;
+        }
+        return false;
+      },
+      kResetTimeout);
+  if (!odom_ok)
+  {
+    error = "odometry did not show the start pose at rest within " + formatNumber(kResetTimeout) + " s after set_pose";
+    return false;
+  }
+  // The controller must have run a cycle on the new odometry before it gets the goal, or its first
+  // commands would drive from the previous goal's end pose.
+  const bool controller_ok = spinUntil(
+      [&] { return latest_.state != nullptr && latest_.state->header.stamp > at_start && controllerSeesStart(*latest_.state); },
+      kResetTimeout);
+  if (!controller_ok)
+  {
+    error = "the controller did not report a cycle on the start pose within " + formatNumber(kResetTimeout) +
+            " s after set_pose" + (latest_.state ? " (last status: " + latest_.state->message + ")" : "");
+    return false;
+  }
+  return true;
+}
+
+bool ScenarioRunner::controllerSeesStart(const diffbot_msgs::ControllerState& state) const
+{
+  using diffbot_msgs::ControllerState;
+  if (state.status == ControllerState::ODOM_TIMEOUT)
+  {
+    return false;
+  }
+  if (state.status != ControllerState::ACTIVE && state.status != ControllerState::REACHED)
+  {
+    return true;  // IDLE carries no pose: its stamp after the reset odometry is all there is
+  }
+  // With a goal, rho and yaw_error tell where the controller believes the robot is.
+  const Pose2D& start = scenario_.start;
+  const auto& goal = state.goal.pose;
+  const double goal_yaw = yawFromQuaternion(goal.orientation.x, goal.orientation.y, goal.orientation.z, goal.orientation.w);
+  return std::abs(state.rho - std::hypot(goal.position.x - start.x, goal.position.y - start.y)) <=
+             kControllerStartTolerance &&
+         std::abs(diffbot_sim::wrapAngle(state.yaw_error - diffbot_sim::wrapAngle(goal_yaw - start.yaw))) <=
+             kControllerStartTolerance;
+}
+
+GoalSummary ScenarioRunner::runGoal(const ScenarioGoal& goal)
+{
+  std::string error;
+  if (!resetToStart(error))
+  {
+    ROS_ERROR_STREAM("scenario_runner: goal " << goal.name << ": reset failed: " << error);
+    const GoalSummary summary = summarize(goal, {}, false, kNaN);
+    ROS_INFO_STREAM("scenario_runner: " << describe(summary));
+    return summary;
+  }
+
+  diffbot_msgs::GoToPoseGoal action_goal;
+  action_goal.target_pose.header.frame_id = "odom";
+  action_goal.target_pose.header.stamp = ros::Time::now();
+  action_goal.target_pose.pose.position.x = goal.pose.x;
+  action_goal.target_pose.pose.position.y = goal.pose.y;
+  action_goal.target_pose.pose.orientation.z = std::sin(goal.pose.yaw / 2.0);
+  action_goal.target_pose.pose.orientation.w = std::cos(goal.pose.yaw / 2.0);
+
+  recording_ = Recording{};
+  recording_.target = goal.pose;
+  recording_.start = action_goal.target_pose.header.stamp;
+  recording_.active = true;
+  action_->sendGoal(action_goal);
+
+  const double guard_rate = realtime_factor_ > 0.0 ? realtime_factor_ : 1.0;
+  const double wall_guard = kWallGuardFactor * goal.time_limit / guard_rate + kWallGuardMargin;
+  ros::Time last_clock = ros::Time::now();
+  ros::WallTime last_clock_change = ros::WallTime::now();
+  std::string why_not;
+  const bool done = spinUntil(
+      [&] {
+        if (action_->getState().isDone())
+        {
+          return true;
+        }
+        const ros::Time now = ros::Time::now();
+        if (now != last_clock)
+        {
+          last_clock = now;
+          last_clock_change = ros::WallTime::now();
+        }
+        else if ((ros::WallTime::now() - last_clock_change).toSec() > kClockStallTimeout)
+        {
+          why_not = "the simulated clock stopped for " + formatNumber(kClockStallTimeout) + " s (wall)";
+          return true;
+        }
+        if ((now - recording_.start).toSec() > goal.time_limit)
+        {
+          why_not = "time limit of " + formatNumber(goal.time_limit) + " s (sim) exceeded";
+          return true;
+        }
+        return false;
+      },
+      wall_guard);
+  recording_.active = false;
+  if (!done && why_not.empty())
+  {
+    why_not = ros::ok() ? "wall-clock guard of " + formatNumber(wall_guard) + " s exceeded" : "ROS shut down";
+  }
+
+  bool reached = false;
+  double time_to_reach = kNaN;
+  if (why_not.empty())
+  {
+    const actionlib::SimpleClientGoalState state = action_->getState();
+    const diffbot_msgs::GoToPoseResultConstPtr result = action_->getResult();
+    reached = state == actionlib::SimpleClientGoalState::SUCCEEDED && result && result->reached;
+    if (reached)
+    {
+      time_to_reach = result->elapsed;
+    }
+    else
+    {
+      why_not = "controller ended the goal as " + state.toString() + (result ? ": " + result->message : "");
+    }
+  }
+  else
+  {
+    action_->cancelGoal();
+    if (!spinUntil([this] { return action_->getState().isDone(); }, kCancelTimeout) && ros::ok())
+    {
+      ROS_WARN_STREAM("scenario_runner: goal " << goal.name << ": the controller did not confirm the cancel within "
+                                               << kCancelTimeout << " s");
+    }
+  }
+
+  const size_t from_joints = fillWheelSpeeds(recording_.samples, recording_.stamps_ns, recording_.joints,
+                                             wheel_radius_, wheel_separation_);
+  ROS_DEBUG_STREAM("scenario_runner: goal " << goal.name << ": " << from_joints << " of "
+                                            << recording_.samples.size() << " wheel speeds from joint_states");
+  const GoalSummary summary = summarize(goal, recording_.samples, reached, time_to_reach);
+  const std::string write_error = writeGoalCsv(results_dir_, goal.name, recording_.samples);
+  if (!write_error.empty())
+  {
+    ROS_ERROR_STREAM("scenario_runner: " << write_error);
+  }
+  if (reached)
+  {
+    ROS_INFO_STREAM("scenario_runner: " << describe(summary));
+  }
+  else
+  {
+    ROS_WARN_STREAM("scenario_runner: " << describe(summary) << " (" << why_not << ")");
+  }
+  return summary;
+}
+
+int ScenarioRunner::run()
+{
+  // The stale summary goes first, so that no failure leaves an old result in place.
+  const bool parameters_ok = readParameters();
+  const bool results_dir_ok = !results_dir_.empty() && prepareResultsDir();
+  if (!parameters_ok || !results_dir_ok || !loadScenario())
+  {
+    return kExitSetupError;
+  }
+  odom_sub_ = nh_.subscribe("odom", kQueueSize, &ScenarioRunner::odomCallback, this);
+  wheel_cmd_sub_ = nh_.subscribe("wheel_cmd", kQueueSize, &ScenarioRunner::wheelCmdCallback, this);
+  state_sub_ = nh_.subscribe("controller_state", kQueueSize, &ScenarioRunner::controllerStateCallback, this);
+  joint_sub_ = nh_.subscribe("joint_states", kQueueSize, &ScenarioRunner::jointStatesCallback, this);
+  set_pose_client_ = nh_.serviceClient<diffbot_msgs::SetPose>("set_pose");
+  action_ = std::make_unique<actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>>(nh_, "go_to_pose", false);
+  ROS_INFO_STREAM("scenario_runner: scenario " << scenario_.name << " (" << scenario_path_ << "), "
+                                               << scenario_.goals.size() << " goals, results in " << results_dir_);
+  if (!waitForInterfaces())
+  {
+    return ros::ok() ? kExitSetupError : kExitInterrupted;
+  }
+
+  std::vector<GoalSummary> summaries;
+  for (const ScenarioGoal& goal : scenario_.goals)
+  {
+    if (!ros::ok())
+    {
+      break;
+    }
+    summaries.push_back(runGoal(goal));
+  }
+  const bool interrupted = !ros::ok() || summaries.size() < scenario_.goals.size();
+
+  const std::string error = writeSummaryCsv(results_dir_, summaries);
+  if (!error.empty())
+  {
+    ROS_FATAL_STREAM("scenario_runner: " << error);
+    return kExitSetupError;
+  }
+  size_t reached = 0;
+  for (const GoalSummary& summary : summaries)
+  {
+    reached += summary.reached ? 1 : 0;
+  }
+  const std::string line = "scenario " + scenario_.name + ": " + std::to_string(reached) + " of " +
+                           std::to_string(scenario_.goals.size()) + " goals reached; wrote " + results_dir_ + "/" +
+                           kSummaryFileName;
+  if (interrupted)
+  {
+    ROS_WARN_STREAM("scenario_runner: interrupted; " << line);
+    return kExitInterrupted;
+  }
+  if (reached == scenario_.goals.size())
+  {
+    ROS_INFO_STREAM("scenario_runner: " << line);
+    return kExitAllReached;
+  }
+  ROS_ERROR_STREAM("scenario_runner: " << line);
+  return kExitGoalMissed;
+}
+
+void ScenarioRunner::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
+{
+  latest_.odom = msg;
+  ++latest_.odom_count;
+  if (!recording_.active || msg->header.stamp < recording_.start)
+  {
+    return;
+  }
+  Sample sample;
+  sample.t = (msg->header.stamp - recording_.start).toSec();
+  sample.x = msg->pose.pose.position.x;
+  sample.y = msg->pose.pose.position.y;
+  const auto& q = msg->pose.pose.orientation;
+  sample.phi = yawFromQuaternion(q.x, q.y, q.z, q.w);
+  sample.v = msg->twist.twist.linear.x;
+  sample.omega = msg->twist.twist.angular.z;
+  sample.wheel_ref_right = latest_.wheel_ref.right;
+  sample.wheel_ref_left = latest_.wheel_ref.left;
+  // rho, alpha, delta only from a state of this goal: one that is about the target and sent after it.
+  const diffbot_msgs::ControllerState::ConstPtr& state = latest_.state;
+  const bool state_of_goal =
+      state != nullptr && state->header.stamp >= recording_.start &&
+      (state->status == diffbot_msgs::ControllerState::ACTIVE ||
+       state->status == diffbot_msgs::ControllerState::REACHED) &&
+      std::hypot(state->goal.pose.position.x - recording_.target.x, state->goal.pose.position.y - recording_.target.y) <=
+          kGoalMatchTolerance;
+  sample.rho = state_of_goal ? state->rho : kNaN;
+  sample.alpha = state_of_goal ? state->alpha : kNaN;
+  sample.delta = state_of_goal ? state->delta : kNaN;
+  recording_.samples.push_back(sample);
+  recording_.stamps_ns.push_back(static_cast<int64_t>(msg->header.stamp.toNSec()));
+}
+
+void ScenarioRunner::wheelCmdCallback(const diffbot_msgs::WheelVelocities::ConstPtr& msg)
+{
+  latest_.wheel_ref = MeasuredWheels{msg->right, msg->left};
+}
+
+void ScenarioRunner::controllerStateCallback(const diffbot_msgs::ControllerState::ConstPtr& msg)
+{
+  latest_.state = msg;
+}
+
+void ScenarioRunner::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
+{
+  if (!recording_.active)
+  {
+    return;
+  }
+  MeasuredWheels wheels;
+  bool have_right = false;
+  bool have_left = false;
+  for (size_t i = 0; i < msg->name.size() && i < msg->velocity.size(); ++i)
+  {
+    if (msg->name[i] == "right_wheel_joint")
+    {
+      wheels.right = msg->velocity[i];
+      have_right = true;
+    }
+    else if (msg->name[i] == "left_wheel_joint")
+    {
+      wheels.left = msg->velocity[i];
+      have_left = true;
+    }
+  }
+  if (have_right && have_left)
+  {
+    recording_.joints[static_cast<int64_t>(msg->header.stamp.toNSec())] = wheels;
+  }
+}
+
+}  // namespace diffbot_bringup
