@@ -13,7 +13,7 @@ build:
 
 ## demo: run the paper's four-point experiment headless; results in results/
 demo: build
-	tools/demo.sh "$(RESULTS)"
+	tools/demo.sh "$(RESULTS)" $(DEMO_ARGS)
 
 ## test: build, catkin_lint, every gtest and rostest; ends with "N passed, N failed"
 test: build

@@ -10,8 +10,8 @@ find_package(catkin REQUIRED COMPONENTS
   diffbot_msgs
   geometry_msgs
   nav_msgs
-  rosgraph_msgs
   roscpp
+  rosgraph_msgs
   sensor_msgs
   std_msgs
   std_srvs
@@ -23,31 +23,43 @@ find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES diffbot_sim_core diffbot_sim_params
-  CATKIN_DEPENDS diffbot_msgs roscpp
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_params
+  CATKIN_DEPENDS
+    diagnostic_updater
+    diffbot_msgs
+    geometry_msgs
+    nav_msgs
+    roscpp
+    rosgraph_msgs
+    sensor_msgs
+    std_msgs
+    std_srvs
+    tf2
+    tf2_geometry_msgs
+    tf2_ros
   DEPENDS EIGEN3
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free model library: parameters, eq 1-16, RK4.
-add_library(diffbot_sim_core
-  src/model_params.cpp
+add_library(${PROJECT_NAME}_core
   src/diff_drive_model.cpp
+  src/model_params.cpp
   src/simulator.cpp
 )
 
 # Parameter reading from the ROS parameter server, shared by the nodes of every package.
-add_library(diffbot_sim_params src/param_reader.cpp)
-target_link_libraries(diffbot_sim_params diffbot_sim_core ${catkin_LIBRARIES})
-add_dependencies(diffbot_sim_params ${catkin_EXPORTED_TARGETS})
+add_library(${PROJECT_NAME}_params src/param_reader.cpp)
+target_link_libraries(${PROJECT_NAME}_params ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_params ${catkin_EXPORTED_TARGETS})
 
-add_executable(diffbot_sim_node
-  src/diffbot_sim_node.cpp
+add_executable(${PROJECT_NAME}_node
+  src/${PROJECT_NAME}_node.cpp
   src/sim_node.cpp
 )
-target_link_libraries(diffbot_sim_node diffbot_sim_core diffbot_sim_params ${catkin_LIBRARIES})
-add_dependencies(diffbot_sim_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${PROJECT_NAME}_params ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 # Measurement tools: roscpp round trip between two processes, and the achieved real-time factor.
 add_executable(ping_pong src/tools/ping_pong.cpp)
@@ -56,7 +68,7 @@ add_executable(rtf_meter src/tools/rtf_meter.cpp)
 target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS diffbot_sim_core diffbot_sim_params diffbot_sim_node ping_pong rtf_meter
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_params ping_pong rtf_meter
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -74,7 +86,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_main.cpp
   )
   if(TARGET test_diff_drive_model)
-    target_link_libraries(test_diff_drive_model diffbot_sim_core)
+    target_link_libraries(test_diff_drive_model ${PROJECT_NAME}_core)
   endif()
 
   # Micro-benchmarks (Google Benchmark): built with the package, never run by the tests.
@@ -82,12 +94,13 @@ if(CATKIN_ENABLE_TESTING)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_executable(bench_diff_drive_model test/bench_diff_drive_model.cpp)
-    target_link_libraries(bench_diff_drive_model diffbot_sim_core benchmark::benchmark)
+    target_link_libraries(bench_diff_drive_model ${PROJECT_NAME}_core benchmark::benchmark)
+    install(TARGETS bench_diff_drive_model RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
     if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
-      message(WARNING "diffbot_sim: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release: "
+      message(WARNING "${PROJECT_NAME}: CMAKE_BUILD_TYPE is '${CMAKE_BUILD_TYPE}', not Release: "
                       "bench_diff_drive_model will time an unoptimised library")
     endif()
   else()
-    message(STATUS "diffbot_sim: Google Benchmark not found, bench_diff_drive_model not built")
+    message(STATUS "${PROJECT_NAME}: Google Benchmark not found, bench_diff_drive_model not built")
   endif()
 endif()

@@ -10,6 +10,7 @@
   <arg name="rviz" default="false" doc="open rviz with rviz/diffbot.rviz"/>
   <arg name="record" default="false" doc="record the plotted topics with rosbag into results_dir"/>
   <arg name="results_dir" default="$(env PWD)/results" doc="where the bag goes"/>
+  <arg name="publish_clock" default="true" doc="false for every robot but one when several simulators run: they follow its /clock"/>
   <arg name="respawn_controller" default="true" doc="restart the controller if it dies"/>
 
   <include file="$(find diffbot_bringup)/launch/sim.launch">
@@ -17,6 +18,7 @@
     <arg name="config" value="$(arg config)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="record" value="false"/>
+    <arg name="publish_clock" value="$(arg publish_clock)"/>
   </include>
 
   <group ns="$(arg ns)">

@@ -8,6 +8,7 @@
   <arg name="rviz" default="false" doc="open rviz (diffbot.launch draws the full scene)"/>
   <arg name="record" default="false" doc="record the plotted topics with rosbag into results_dir"/>
   <arg name="results_dir" default="$(env PWD)/results" doc="where the bag goes"/>
+  <arg name="publish_clock" default="true" doc="false for every robot but one when several simulators run: they follow its /clock"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -18,7 +19,9 @@
     <remap from="/tf" to="tf"/>
     <remap from="/tf_static" to="tf_static"/>
 
-    <node pkg="diffbot_sim" type="diffbot_sim_node" name="diffbot_sim" output="screen" required="true"/>
+    <node pkg="diffbot_sim" type="diffbot_sim_node" name="diffbot_sim" output="screen" required="true">
+      <param name="publish_clock" value="$(arg publish_clock)"/>
+    </node>
 
     <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_bringup)/rviz/diffbot.rviz"/>
     <node if="$(arg record)" pkg="rosbag" type="record" name="record"

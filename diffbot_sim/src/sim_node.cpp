@@ -21,6 +21,7 @@ constexpr double kPoseCovariance = 1e-9; ///< diagonal covariance of the exact p
 constexpr double kTwistCovariance = 1e-9;///< diagonal covariance of the exact twist [(m/s)^2, (rad/s)^2]
 /// Behind the wall-clock schedule by more than this many periods: drop the backlog, do not sprint [-].
 constexpr double kMaxLagPeriods = 10.0;
+constexpr double kClockEpsilon = 1e-9;  ///< tolerance of clock comparisons in follower mode [s]
 constexpr double kLockstepPoll = 0.001;  ///< longest block of one callback wait in lockstep [s, wall]
 constexpr double kRateTolerance = 0.1;   ///< accepted relative deviation of the odom rate (diagnostics) [-]
 const char* const kLeftJoint = "left_wheel_joint";
@@ -47,6 +48,17 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh), diag
   ParamReader private_reader(private_nh);
   private_reader.readString("odom_frame", odom_frame_, "odom");
   private_reader.readString("base_frame", base_frame_, "base_link");
+  private_reader.readBool("publish_clock", publish_clock_, true);
+  if (!publish_clock_ && !ros::Time::isSimTime())
+  {
+    private_reader.fail("parameter '" + private_nh.resolveName("publish_clock") +
+                        "' = false needs /use_sim_time true: a follower steps on another node's /clock");
+  }
+  if (!publish_clock_ && settings.lockstep)
+  {
+    private_reader.fail("parameter '" + private_nh.resolveName("publish_clock") +
+                        "' = false cannot be combined with lockstep: true");
+  }
   reader.fail(private_reader.error());
   if (!reader.ok())
   {
@@ -63,7 +75,10 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh) : nh_(nh), diag
   set_pose_srv_ = nh_.advertiseService("set_pose", &SimNode::setPoseService, this);
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", kOutputQueue);
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", kOutputQueue);
-  clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", kOutputQueue);
+  if (publish_clock_)
+  {
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", kOutputQueue);
+  }
 
   diagnostics_.setHardwareID("diffbot_sim");
   expected_odom_rate_ = settings.odom_rate;
@@ -164,11 +179,14 @@ bool SimNode::setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_ms
 void SimNode::publish()
 {
   const ModelState& s = simulator_->model().state();
-  const ros::Time stamp(simulator_->time());
+  const ros::Time stamp = simStamp();
 
-  rosgraph_msgs::Clock clock;
-  clock.clock = stamp;
-  clock_pub_.publish(clock);
+  if (publish_clock_)
+  {
+    rosgraph_msgs::Clock clock;
+    clock.clock = stamp;
+    clock_pub_.publish(clock);
+  }
 
   geometry_msgs::TransformStamped tf;
   tf.header.stamp = stamp;
@@ -226,7 +244,7 @@ void SimNode::waitForLockstepCommand(ros::CallbackQueue& queue)
   {
     return;
   }
-  const ros::Time tick(simulator_->time());
+  const ros::Time tick = simStamp();
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(simulator_->settings().lockstep_timeout);
   while (ros::ok() && last_command_stamp_ < tick)
   {
@@ -241,21 +259,57 @@ void SimNode::waitForLockstepCommand(ros::CallbackQueue& queue)
   }
 }
 
+void SimNode::simulatePeriod()
+{
+  simulator_->advancePeriod();
+  logWatchdogTransitions();
+  publish();
+  diagnostics_.update();
+}
+
+int SimNode::runFollower(ros::CallbackQueue& queue)
+{
+  const double period = 1.0 / simulator_->settings().odom_rate;  // [s, sim]
+  while (ros::ok() && ros::Time::now().isZero())
+  {
+    queue.callAvailable(ros::WallDuration(kLockstepPoll));
+  }
+  time_offset_ = ros::Time::now().toSec();
+  ROS_INFO("diffbot_sim: following /clock from %.3f s", time_offset_);
+  publish();
+  while (ros::ok())
+  {
+    queue.callAvailable(ros::WallDuration(kLockstepPoll));
+    const double now = ros::Time::now().toSec();
+    if (now + period < simStamp().toSec())
+    {
+      ROS_WARN("diffbot_sim: /clock jumped back from %.3f s to %.3f s; following it", simStamp().toSec(), now);
+      time_offset_ = now - simulator_->time();
+    }
+    while (ros::ok() && simStamp().toSec() + period <= now + kClockEpsilon)
+    {
+      simulatePeriod();
+    }
+  }
+  return 0;
+}
+
 int SimNode::run()
 {
+  ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
+  if (!publish_clock_)
+  {
+    return runFollower(*queue);
+  }
   const SimSettings& settings = simulator_->settings();
   const double period = 1.0 / settings.odom_rate;  // [s, sim]
-  ros::CallbackQueue* queue = ros::getGlobalCallbackQueue();
   publish();  // t = 0: lets subscribers see the initial pose
   ros::WallTime wall_start = ros::WallTime::now();
   double sim_start = simulator_->time();
   while (ros::ok())
   {
     queue->callAvailable(ros::WallDuration(0.0));
-    simulator_->advancePeriod();
-    logWatchdogTransitions();
-    publish();
-    diagnostics_.update();
+    simulatePeriod();
     if (settings.lockstep && simulator_->atControlTick())
     {
       waitForLockstepCommand(*queue);

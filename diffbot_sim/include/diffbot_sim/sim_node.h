@@ -25,13 +25,16 @@ namespace diffbot_sim
  * The node is the clock: it stamps everything with its own simulated time and publishes /clock.
  * In lockstep it stops at every control period until a wheel_cmd stamped with that period's time
  * has arrived (or lockstep_timeout passes), so a closed-loop run is the same at any speed.
+ * With ~publish_clock false it is a follower: it does not publish /clock but steps whenever the
+ * /clock of another simulator (the leader) has advanced by a period, so several robots in
+ * several processes share one time.
  */
 class SimNode
 {
 public:
   /**
    * \param nh node handle in the robot's namespace (topics and the shared YAML keys)
-   * \param private_nh private node handle (~odom_frame, ~base_frame)
+   * \param private_nh private node handle (~odom_frame, ~base_frame, ~publish_clock)
    */
   SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
 
@@ -54,6 +57,12 @@ private:
   void publish();
   void logWatchdogTransitions();
   void waitForLockstepCommand(ros::CallbackQueue& queue);
+  /// One period: physics, watchdog log, publication, diagnostics.
+  void simulatePeriod();
+  /// Follower mode (~publish_clock false): advances whenever another node's /clock has moved on.
+  int runFollower(ros::CallbackQueue& queue);
+  /// Simulated time as a ROS stamp: the follower's offset plus the simulator's own time.
+  ros::Time simStamp() const { return ros::Time(time_offset_ + simulator_->time()); }
   void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_;
@@ -71,6 +80,8 @@ private:
   ros::Publisher clock_pub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
   bool watchdog_was_active_ = true;
+  bool publish_clock_ = true;  // false: follow another simulator's /clock (several robots)
+  double time_offset_ = 0.0;   // sim time of the follower's start on the leader's clock [s]
   ros::Time last_command_stamp_;  // header stamp of the last accepted wheel_cmd [sim time]
 
   diagnostic_updater::Updater diagnostics_;
