@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's four-point experiment, headless: runs four_points.launch, checks summary.csv,
 # draws the figures. Usage: tools/demo.sh <results_dir> [extra roslaunch args, e.g. record:=true]
+# With record:=true it also leaves diffbot.bag, and rviz.mp4 and rviz_final.png made from it.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
@@ -39,5 +40,14 @@ print('demo: all goals reached' if ok else 'demo: NOT every goal was reached')
 sys.exit(0 if ok else 1)
 PY
 rc=$?
+if [[ " $* " == *" record:=true "* ]]; then
+  if [ -s "$results/diffbot.bag" ]; then
+    echo "demo: replaying diffbot.bag into rviz on a virtual display (video and screenshot)"
+    "$root/diffbot_bringup/scripts/record_rviz.sh" "$results/diffbot.bag" "$results" ||
+      { echo "demo: rviz recording failed"; rc=1; }
+  else
+    echo "demo: record:=true but no $results/diffbot.bag was written"; rc=1
+  fi
+fi
 echo "demo: CSVs, summary.csv and figures (fig6_paths.png, fig7_pose_A.png, fig8_velocities_A.png) are in $results"
 exit $rc
