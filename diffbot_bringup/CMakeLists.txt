@@ -1,0 +1,141 @@
+cmake_minimum_required(VERSION 3.10)
+project(diffbot_bringup)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  actionlib
+  actionlib_msgs
+  diffbot_msgs
+  diffbot_sim
+  geometry_msgs
+  nav_msgs
+  roscpp
+  sensor_msgs
+  std_srvs
+  tf2
+  tf2_geometry_msgs
+  tf2_ros
+  visualization_msgs
+)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+
+# Nothing is exported (executables, launch and config only); the runtime dependencies are listed
+# so that packages depending on diffbot_bringup get them.
+catkin_package(CATKIN_DEPENDS
+  actionlib
+  actionlib_msgs
+  diffbot_msgs
+  diffbot_sim
+  geometry_msgs
+  nav_msgs
+  roscpp
+  sensor_msgs
+  std_srvs
+  tf2
+  tf2_geometry_msgs
+  tf2_ros
+  visualization_msgs
+)
+
+include_directories(${catkin_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
+
+# ==== section: scenario runner (owner: runner) ==========================================
+include_directories(include)
+
+# ROS-free part of the scenario runner: scenario YAML, goal and summary CSV files, summary metrics
+# (eq 2-3 and angle wrapping from diffbot_sim_core).
+add_library(${PROJECT_NAME}_scenario STATIC src/scenario_runner_core.cpp)
+target_link_libraries(${PROJECT_NAME}_scenario ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_scenario ${catkin_EXPORTED_TARGETS})
+
+# The scenario runner node of the four-point experiment (launch/four_points.launch).
+add_executable(scenario_runner src/scenario_runner.cpp src/scenario_runner_node.cpp)
+target_link_libraries(scenario_runner ${PROJECT_NAME}_scenario ${catkin_LIBRARIES})
+add_dependencies(scenario_runner ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS scenario_runner
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+# ==== end section: scenario runner ======================================================
+
+# ==== section: visualisation nodes (owner: visual) ======================================
+# path_publisher: odom -> nav_msgs/Path for rviz (src/path_publisher.h)
+add_executable(path_publisher src/path_publisher.cpp src/path_publisher_node.cpp)
+add_dependencies(path_publisher ${catkin_EXPORTED_TARGETS})
+target_link_libraries(path_publisher ${catkin_LIBRARIES})
+install(TARGETS path_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Fig. 6-8 from a results directory; rviz recording of a bag on a virtual display
+catkin_install_python(PROGRAMS scripts/plot_results.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/record_rviz.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# ==== end section: visualisation nodes ==================================================
+
+install(DIRECTORY config launch rviz urdf
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  include_directories(test)
+
+  # ==== section: simulator integration tests (owner: sim) ===============================
+  add_rostest_gtest(sim_integration_test test/sim_integration.test test/sim_integration_test.cpp)
+  target_link_libraries(sim_integration_test ${catkin_LIBRARIES})
+  add_dependencies(sim_integration_test ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/sim_conflict.test DEPENDENCIES sim_integration_test)
+  add_rostest_gtest(multi_robot_test test/multi_robot.test test/multi_robot_test.cpp)
+  target_link_libraries(multi_robot_test ${catkin_LIBRARIES})
+  add_dependencies(multi_robot_test ${catkin_EXPORTED_TARGETS})
+  add_rostest_gtest(bad_config_test test/bad_config.test test/bad_config_test.cpp)
+  target_link_libraries(bad_config_test ${catkin_LIBRARIES})
+  # ==== end section: simulator integration tests ========================================
+
+  # ==== section: controller integration tests (owner: control) ==========================
+  add_rostest_gtest(control_integration_test test/control_integration.test test/control_integration_test.cpp)
+  target_link_libraries(control_integration_test ${catkin_LIBRARIES})
+  add_dependencies(control_integration_test ${catkin_EXPORTED_TARGETS})
+  # ==== end section: controller integration tests =======================================
+
+  # ==== section: scenario tests (owner: runner) =========================================
+  # ROS-free: scenario parsing, CSV files, summary metrics; also checks config/four_points.yaml.
+  catkin_add_gtest(scenario_core_test test/scenario_core_test.cpp)
+  target_link_libraries(scenario_core_test ${PROJECT_NAME}_scenario)
+  target_compile_definitions(scenario_core_test PRIVATE DIFFBOT_BRINGUP_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+  # four_points.launch in a namespace: all four goals reached, CSV headers and columns.
+  add_rostest_gtest(scenario_four_points_test test/scenario_four_points.test test/scenario_four_points_test.cpp)
+  target_link_libraries(scenario_four_points_test ${PROJECT_NAME}_scenario ${catkin_LIBRARIES})
+  add_dependencies(scenario_four_points_test scenario_runner ${catkin_EXPORTED_TARGETS})
+
+  # The runner's exit code when run directly (0 reached, 1 missed, 2 bad scenario).
+  add_rostest_gtest(scenario_exit_code_test test/scenario_exit_code.test test/scenario_exit_code_test.cpp)
+  target_link_libraries(scenario_exit_code_test ${catkin_LIBRARIES})
+  add_dependencies(scenario_exit_code_test scenario_runner ${catkin_EXPORTED_TARGETS})
+  target_compile_definitions(scenario_exit_code_test PRIVATE SCENARIO_RUNNER_EXE="$<TARGET_FILE:scenario_runner>")
+  # ==== end section: scenario tests =====================================================
+
+  # ==== section: description tests (owner: visual) ======================================
+  # URDF <-> config/diffbot.yaml consistency (offline gtest; DIFFBOT_URDF / DIFFBOT_YAML override)
+  find_package(urdf REQUIRED)
+  catkin_add_gtest(description_urdf_test test/description_urdf_test.cpp)
+  if(TARGET description_urdf_test)
+    target_include_directories(description_urdf_test SYSTEM PRIVATE ${urdf_INCLUDE_DIRS})
+    target_compile_definitions(description_urdf_test PRIVATE
+      DIFFBOT_URDF_PATH="${CMAKE_CURRENT_SOURCE_DIR}/urdf/diffbot.urdf"
+      DIFFBOT_YAML_PATH="${CMAKE_CURRENT_SOURCE_DIR}/config/diffbot.yaml")
+    target_link_libraries(description_urdf_test ${urdf_LIBRARIES} ${YAML_CPP_LIBRARIES} ${catkin_LIBRARIES})
+  endif()
+  # path_publisher bookkeeping (offline gtest)
+  catkin_add_gtest(path_publisher_test src/path_publisher.cpp test/path_publisher_test.cpp)
+  if(TARGET path_publisher_test)
+    target_include_directories(path_publisher_test PRIVATE src)
+    target_link_libraries(path_publisher_test ${catkin_LIBRARIES})
+  endif()
+  # plot_results.py on a generated fixture (python unittest, JUnit XML via rosunit.unitrun)
+  catkin_run_tests_target(python plot_results python-plot_results.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/plot_results_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-plot_results.xml")
+  # ==== end section: description tests ==================================================
+endif()

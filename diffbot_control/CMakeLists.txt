@@ -1,0 +1,96 @@
+cmake_minimum_required(VERSION 3.10)
+project(diffbot_control)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  actionlib
+  actionlib_msgs
+  diffbot_msgs
+  diffbot_sim
+  dynamic_reconfigure
+  geometry_msgs
+  nav_msgs
+  roscpp
+  tf2
+  tf2_geometry_msgs
+  tf2_ros
+)
+
+generate_dynamic_reconfigure_options(cfg/PostureController.cfg)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS
+    actionlib
+    actionlib_msgs
+    diffbot_msgs
+    diffbot_sim
+    dynamic_reconfigure
+    geometry_msgs
+    nav_msgs
+    roscpp
+    tf2
+    tf2_geometry_msgs
+    tf2_ros
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+
+# The law library is ROS-free: from diffbot_sim it needs only the model library diffbot_sim_core
+# (eq 2-3, wrapAngle), not diffbot_sim_params (which brings roscpp).
+set(diffbot_sim_core_libraries ${diffbot_sim_LIBRARIES})
+list(FILTER diffbot_sim_core_libraries INCLUDE REGEX "diffbot_sim_core")
+
+# ROS-free posture law (eq 17-24), goal validation and parameter checks.
+add_library(${PROJECT_NAME}_core
+  src/controller_params.cpp
+  src/goal_check.cpp
+  src/posture_law.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core ${diffbot_sim_core_libraries})
+add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
+
+# The ROS node: topics, action, tf2, dynamic_reconfigure around the law.
+add_executable(posture_controller_node
+  src/posture_controller.cpp
+  src/posture_controller_node.cpp
+)
+target_link_libraries(posture_controller_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(posture_controller_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS ${PROJECT_NAME}_core posture_controller_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+)
+
+if(CATKIN_ENABLE_TESTING)
+  # Unit tests of the law (no ROS master).
+  catkin_add_gtest(test_posture_law test/test_posture_law.cpp)
+  target_link_libraries(test_posture_law ${PROJECT_NAME}_core)
+
+  catkin_add_gtest(test_goal_check test/test_goal_check.cpp)
+  target_link_libraries(test_goal_check ${PROJECT_NAME}_core)
+
+  # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS.
+  catkin_add_gtest(test_closed_loop_model test/test_closed_loop_model.cpp)
+  target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_core_libraries})
+
+  # The node alone against a fake clock and odometry published by the test.
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_posture_controller_node test/posture_controller_node.test
+    test/test_posture_controller_node.cpp
+  )
+  target_link_libraries(test_posture_controller_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  target_compile_definitions(test_posture_controller_node PRIVATE
+    POSTURE_CONTROLLER_EXECUTABLE="$<TARGET_FILE:posture_controller_node>"
+  )
+  add_dependencies(test_posture_controller_node posture_controller_node ${catkin_EXPORTED_TARGETS})
+endif()

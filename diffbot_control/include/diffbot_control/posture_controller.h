@@ -1,0 +1,147 @@
+#pragma once
+
+#include <actionlib/server/action_server.h>
+#include <boost/thread/recursive_mutex.hpp>
+#include <diffbot_msgs/ControllerState.h>
+#include <diffbot_msgs/GoToPoseAction.h>
+#include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <optional>
+#include <string>
+
+#include "diffbot_control/PostureControllerConfig.h"
+#include "diffbot_control/controller_params.h"
+#include "diffbot_control/posture_law.h"
+
+namespace diffbot_control
+{
+
+/// How long a goal in another frame may wait for tf2 to bring it into odom before it is refused
+/// [s, wall clock]. The goal is checked at every control tick meanwhile (never blocking).
+constexpr double kTransformTimeout = 1.0;
+/// Frame of the goals until the first odometry message names its frame.
+constexpr char kDefaultOdomFrame[] = "odom";
+/// Period of repeated warnings about odometry that cannot be used [s, wall clock].
+constexpr double kWarnThrottlePeriod = 5.0;
+/// Queue length of the subscriptions and publications [messages].
+constexpr uint32_t kQueueSize = 10;
+
+/**
+ * \brief Reads the controller's keys (K1, K2, K3, control_rate, xy_tolerance, yaw_tolerance,
+ *        max_wheel_speed, odom_timeout) and the physical keys of the robot from a namespace.
+ * \param nh node handle on the robot's namespace (where diffbot.yaml is loaded)
+ * \return the validated parameters
+ * \throws std::invalid_argument with one line naming the first missing, mistyped or invalid key
+ *         and its value
+ */
+ControllerParams readControllerParams(const ros::NodeHandle& nh);
+
+/**
+ * \brief ROS interface of the posture controller.
+ *
+ * Subscribes `odom` (nav_msgs/Odometry) and `goal` (geometry_msgs/PoseStamped), serves the action
+ * `go_to_pose` (diffbot_msgs/GoToPose), and on a timer at control_rate publishes `wheel_cmd`
+ * (diffbot_msgs/WheelVelocities) and `controller_state` (diffbot_msgs/ControllerState). Goals in
+ * another frame are brought into odom through tf2 (once, when they are accepted). A new valid goal,
+ * from either path, preempts the current one; an invalid goal is refused and the current one runs
+ * on. Gains, tolerances and max_wheel_speed are reconfigurable at run time on the private namespace.
+ */
+class PostureController
+{
+public:
+  using GoToPoseServer = actionlib::ActionServer<diffbot_msgs::GoToPoseAction>;
+  using GoalHandle = GoToPoseServer::GoalHandle;
+
+  /**
+   * \brief Reads the parameters, then advertises, subscribes and starts the timer.
+   * \param nh node handle on the robot's namespace (topics, action, parameters)
+   * \param private_nh the node's private handle (dynamic_reconfigure)
+   * \throws std::invalid_argument when a parameter is missing, mistyped or invalid (one line)
+   */
+  PostureController(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+
+private:
+  /// A goal from the topic or the action, from arrival to its end.
+  struct Goal
+  {
+    geometry_msgs::PoseStamped requested;  ///< as received
+    std::optional<GoalHandle> handle;      ///< set for action goals
+    std::string source;                    ///< for messages: "goal topic" or "go_to_pose goal <id>"
+    std::string field_prefix;              ///< name of the pose field in refusals
+    ros::WallTime wait_deadline;           ///< end of the wait for tf2 [wall clock]
+    Pose2D pose;                           ///< the goal in odom, once accepted [m, m, rad]
+    ros::Time accepted;                    ///< acceptance time [ROS time]
+    bool reached = false;                  ///< reached and reported; the robot is held
+  };
+
+  enum class Outcome
+  {
+    kSucceeded,
+    kAborted,
+    kCanceled
+  };
+
+  void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
+  void goalCallback(const geometry_msgs::PoseStamped::ConstPtr& msg);
+  void actionGoalCallback(GoalHandle handle);
+  void actionCancelCallback(GoalHandle handle);
+  void reconfigureCallback(PostureControllerConfig& config, uint32_t level);
+  void controlTimerCallback(const ros::TimerEvent& event);
+  /// Re-arms the one-shot control timer for the next multiple of the control period after now.
+  void scheduleNextTick(const ros::Time& now);
+
+  /// Validates a goal's fields and either refuses it, accepts it, or holds it for tf2.
+  void submit(Goal goal);
+  /// Tries (without waiting) to bring the goal held for tf2 into odom; refuses it after kTransformTimeout.
+  void resolvePendingGoal();
+  /// Makes a goal in odom the active one, preempting the previous.
+  void activate(Goal goal, const Pose2D& pose_in_odom);
+  /// Logs one warning and, for action goals, aborts it with the reason. The active goal is untouched.
+  void refuse(Goal& goal, const std::string& reason);
+  /// Sends the action result of a goal (no-op for topic goals).
+  void finish(Goal& goal, Outcome outcome, const std::string& text);
+  /// Publishes wheel_cmd; non-finite values become zero.
+  void publishWheels(const WheelSpeeds& wheels, const ros::Time& stamp);
+  /// The frame goals are expressed in by the controller (odometry's frame).
+  const std::string& odomFrame() const { return odom_frame_; }
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle private_nh_;
+  ControllerParams params_;
+  PostureLaw law_;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+
+  ros::Publisher wheel_pub_;
+  ros::Publisher state_pub_;
+  ros::Subscriber odom_sub_;
+  ros::Subscriber goal_sub_;
+  GoToPoseServer action_server_;
+
+  boost::recursive_mutex reconfigure_mutex_;
+  dynamic_reconfigure::Server<PostureControllerConfig> reconfigure_server_;
+
+  /// One-shot timer re-armed at every tick for the next multiple of the control period, so the ticks
+  /// fall on the same instants as a lockstep simulator's control ticks (whatever the start time).
+  ros::Timer control_timer_;
+  int64_t control_period_ns_ = 0;  ///< 1 / control_rate [ns]
+
+  // Latest odometry.
+  bool have_odom_ = false;
+  Pose2D robot_;
+  BodyVelocity robot_velocity_;  ///< measured v [m/s], omega [rad/s] (odom twist, base_link)
+  ros::Time last_odom_time_;
+  std::string odom_frame_ = kDefaultOdomFrame;
+  bool odom_stale_ = false;
+
+  std::optional<Goal> active_;   ///< the goal being driven to or held
+  std::optional<Goal> pending_;  ///< a valid goal waiting for tf2
+};
+
+}  // namespace diffbot_control

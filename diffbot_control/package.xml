@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>diffbot_control</name>
+  <version>0.1.0</version>
+  <description>ROS-free posture control law of Cerkala et al. (2015), section III (after Aicardi et al. 1995), for a goal of any position and orientation, and posture_controller_node, which drives the robot to a goal given on a topic or through the go_to_pose action.</description>
+  <maintainer email="diffbot@example.com">diffbot developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>diffbot_msgs</depend>
+  <depend>diffbot_sim</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>geometry_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>roscpp</depend>
+  <depend>tf2</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <depend>tf2_ros</depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rosunit</test_depend>
+  <test_depend>gtest</test_depend>
+</package>

@@ -1,0 +1,501 @@
+#include "diffbot_control/posture_controller.h"
+
+#include <diffbot_msgs/WheelVelocities.h>
+#include <tf2/exceptions.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "diffbot_control/goal_check.h"
+#include "diffbot_sim/param_reader.h"
+
+namespace diffbot_control
+{
+namespace
+{
+
+std::string stripSlash(const std::string& frame)
+{
+  return (!frame.empty() && frame.front() == '/') ? frame.substr(1) : frame;
+}
+
+PoseInput toPoseInput(const geometry_msgs::Pose& pose)
+{
+  PoseInput input;
+  input.px = pose.position.x;
+  input.py = pose.position.y;
+  input.pz = pose.position.z;
+  input.qx = pose.orientation.x;
+  input.qy = pose.orientation.y;
+  input.qz = pose.orientation.z;
+  input.qw = pose.orientation.w;
+  return input;
+}
+
+std::string describePose(const Pose2D& pose)
+{
+  std::ostringstream text;
+  text << "(x " << pose.x << " m, y " << pose.y << " m, yaw " << pose.yaw << " rad)";
+  return text.str();
+}
+
+}  // namespace
+
+ControllerParams readControllerParams(const ros::NodeHandle& nh)
+{
+  diffbot_sim::ParamReader reader(nh);
+  ControllerParams params;
+  reader.readDouble("K1", params.gains.k1);
+  reader.readDouble("K2", params.gains.k2);
+  reader.readDouble("K3", params.gains.k3);
+  reader.readDouble("control_rate", params.control_rate);
+  reader.readDouble("xy_tolerance", params.xy_tolerance);
+  reader.readDouble("yaw_tolerance", params.yaw_tolerance);
+  reader.readDouble("max_wheel_speed", params.max_wheel_speed);
+  reader.readDouble("odom_timeout", params.odom_timeout);
+  diffbot_sim::ModelParams model;
+  diffbot_sim::readModelParams(reader, model);
+  params.wheel_radius = model.wheel_radius;
+  params.wheel_separation = model.wheel_separation;
+  if (reader.ok())
+  {
+    const std::string ns = nh.getNamespace();
+    reader.fail(params.validate(ns == "/" ? ns : ns + "/"));
+  }
+  if (!reader.ok())
+  {
+    throw std::invalid_argument(reader.error());
+  }
+  return params;
+}
+
+PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+  : nh_(nh)
+  , private_nh_(private_nh)
+  , params_(readControllerParams(nh_))
+  , law_(params_.gains)
+  , tf_listener_(tf_buffer_)
+  , action_server_(
+        nh_, "go_to_pose", [this](GoalHandle handle) { actionGoalCallback(handle); },
+        [this](GoalHandle handle) { actionCancelCallback(handle); }, false)
+  , reconfigure_server_(reconfigure_mutex_, private_nh_)
+{
+  wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kQueueSize);
+  state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kQueueSize);
+  odom_sub_ = nh_.subscribe("odom", kQueueSize, &PostureController::odomCallback, this);
+  goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::goalCallback, this);
+
+  // dynamic_reconfigure starts from the YAML values, not from the .cfg defaults.
+  PostureControllerConfig config;
+  config.K1 = params_.gains.k1;
+  config.K2 = params_.gains.k2;
+  config.K3 = params_.gains.k3;
+  config.xy_tolerance = params_.xy_tolerance;
+  config.yaw_tolerance = params_.yaw_tolerance;
+  config.max_wheel_speed = params_.max_wheel_speed;
+  reconfigure_server_.updateConfig(config);
+  reconfigure_server_.setCallback(
+      [this](PostureControllerConfig& changed, uint32_t level) { reconfigureCallback(changed, level); });
+
+  action_server_.start();
+  control_period_ns_ = std::max<int64_t>(1, std::llround(1.0e9 / params_.control_rate));
+  control_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.control_rate), &PostureController::controlTimerCallback,
+                                   this, true /* oneshot */, false /* autostart */);
+  scheduleNextTick(ros::Time::now());
+  ROS_INFO("posture controller ready: K1 %g, K2 %g, K3 %g, %g Hz, tolerances %g m / %g rad, max wheel speed %g "
+           "rad/s; goals on %s and %s",
+           params_.gains.k1, params_.gains.k2, params_.gains.k3, params_.control_rate, params_.xy_tolerance,
+           params_.yaw_tolerance, params_.max_wheel_speed, goal_sub_.getTopic().c_str(),
+           nh_.resolveName("go_to_pose").c_str());
+}
+
+void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
+{
+  const geometry_msgs::Pose& pose = msg->pose.pose;
+  const GoalCheck check = checkPlanarGoal(toPoseInput(pose), "odom pose.pose");
+  if (!check.valid)
+  {
+    ROS_WARN_THROTTLE(kWarnThrottlePeriod, "ignoring odometry: %s", check.error.c_str());
+    return;
+  }
+  robot_ = check.pose;
+  const double v = msg->twist.twist.linear.x;
+  const double omega = msg->twist.twist.angular.z;
+  robot_velocity_.v = std::isfinite(v) ? v : 0.0;
+  robot_velocity_.omega = std::isfinite(omega) ? omega : 0.0;
+  const ros::Time now = ros::Time::now();
+  last_odom_time_ = now.isZero() ? msg->header.stamp : now;
+  if (!msg->header.frame_id.empty())
+  {
+    odom_frame_ = stripSlash(msg->header.frame_id);
+  }
+  have_odom_ = true;
+}
+
+void PostureController::goalCallback(const geometry_msgs::PoseStamped::ConstPtr& msg)
+{
+  Goal goal;
+  goal.requested = *msg;
+  goal.source = "goal on " + goal_sub_.getTopic();
+  goal.field_prefix = "pose";
+  submit(std::move(goal));
+}
+
+void PostureController::actionGoalCallback(GoalHandle handle)
+{
+  Goal goal;
+  goal.requested = handle.getGoal()->target_pose;
+  goal.source = "go_to_pose goal '" + handle.getGoalID().id + "'";
+  goal.field_prefix = "target_pose.pose";
+  goal.handle = handle;
+  submit(std::move(goal));
+}
+
+void PostureController::actionCancelCallback(GoalHandle handle)
+{
+  if (active_ && active_->handle && *active_->handle == handle)
+  {
+    if (!active_->reached)
+    {
+      ROS_INFO("%s canceled: stopping", active_->source.c_str());
+      finish(*active_, Outcome::kCanceled, "canceled by the client");
+    }
+    active_.reset();  // IDLE: commanding zero
+    return;
+  }
+  if (pending_ && pending_->handle && *pending_->handle == handle)
+  {
+    ROS_INFO("%s canceled while waiting for its transform", pending_->source.c_str());
+    finish(*pending_, Outcome::kCanceled, "canceled by the client");
+    pending_.reset();
+  }
+}
+
+void PostureController::submit(Goal goal)
+{
+  const GoalCheck check = checkPlanarGoal(toPoseInput(goal.requested.pose), goal.field_prefix);
+  if (!check.valid)
+  {
+    refuse(goal, check.error);
+    return;
+  }
+  if (!check.warning.empty())
+  {
+    ROS_WARN("%s: %s", goal.source.c_str(), check.warning.c_str());
+  }
+  std::string frame = stripSlash(goal.requested.header.frame_id);
+  if (frame.empty())
+  {
+    ROS_INFO("%s has an empty header.frame_id: taken as '%s'", goal.source.c_str(), odomFrame().c_str());
+    frame = odomFrame();
+  }
+  goal.requested.header.frame_id = frame;
+  if (frame == odomFrame())
+  {
+    activate(std::move(goal), check.pose);
+    return;
+  }
+  if (pending_)
+  {
+    ROS_INFO("%s superseded by %s before its frame could be resolved", pending_->source.c_str(),
+             goal.source.c_str());
+    finish(*pending_, Outcome::kCanceled, "superseded by a newer goal before its frame could be resolved");
+  }
+  goal.wait_deadline = ros::WallTime::now() + ros::WallDuration(kTransformTimeout);
+  pending_ = std::move(goal);
+  resolvePendingGoal();
+}
+
+void PostureController::resolvePendingGoal()
+{
+  if (!pending_)
+  {
+    return;
+  }
+  const std::string frame = pending_->requested.header.frame_id;  // a copy: pending_ is moved from below
+  std::string tf_error;
+  // A zero stamp means "the latest transform"; otherwise the transform at the goal's stamp.
+  const ros::Time stamp = pending_->requested.header.stamp;
+  if (tf_buffer_.canTransform(odomFrame(), frame, stamp, ros::Duration(0.0), &tf_error))
+  {
+    geometry_msgs::PoseStamped in_odom;
+    try
+    {
+      tf_buffer_.transform(pending_->requested, in_odom, odomFrame());
+    }
+    catch (const tf2::TransformException& e)
+    {
+      tf_error = e.what();
+      in_odom.header.frame_id.clear();
+    }
+    if (in_odom.header.frame_id == odomFrame())
+    {
+      Goal goal = std::move(*pending_);
+      pending_.reset();
+      const GoalCheck check = checkPlanarGoal(toPoseInput(in_odom.pose), goal.field_prefix + " in " + odomFrame());
+      if (!check.valid)
+      {
+        refuse(goal, "after the transform from header.frame_id '" + frame + "' into '" + odomFrame() +
+                         "': " + check.error);
+        return;
+      }
+      activate(std::move(goal), check.pose);
+      return;
+    }
+  }
+  if (ros::WallTime::now() > pending_->wait_deadline)
+  {
+    Goal goal = std::move(*pending_);
+    pending_.reset();
+    std::ostringstream reason;
+    reason << "header.frame_id '" << frame << "' cannot be transformed into '" << odomFrame() << "' within "
+           << kTransformTimeout << " s: " << tf_error;
+    refuse(goal, reason.str());
+  }
+}
+
+void PostureController::activate(Goal goal, const Pose2D& pose_in_odom)
+{
+  if (active_ && !active_->reached)
+  {
+    ROS_INFO("%s preempted by %s", active_->source.c_str(), goal.source.c_str());
+    finish(*active_, Outcome::kCanceled, "preempted by a new goal");
+  }
+  goal.pose = pose_in_odom;
+  goal.accepted = ros::Time::now();
+  goal.reached = false;
+  if (goal.handle)
+  {
+    goal.handle->setAccepted();
+  }
+  ROS_INFO("%s accepted: %s in '%s'", goal.source.c_str(), describePose(goal.pose).c_str(), odomFrame().c_str());
+  active_ = std::move(goal);
+}
+
+void PostureController::refuse(Goal& goal, const std::string& reason)
+{
+  ROS_WARN("refused %s: %s", goal.source.c_str(), reason.c_str());
+  if (goal.handle)
+  {
+    diffbot_msgs::GoToPoseResult result;
+    result.reached = false;
+    result.message = reason;
+    // position_error, yaw_error and elapsed stay 0: the goal was never driven to.
+    goal.handle->setAccepted();
+    goal.handle->setAborted(result, reason);
+  }
+}
+
+void PostureController::finish(Goal& goal, Outcome outcome, const std::string& text)
+{
+  if (!goal.handle)
+  {
+    return;
+  }
+  diffbot_msgs::GoToPoseResult result;
+  result.message = outcome == Outcome::kSucceeded ? "" : text;
+  const uint8_t status = goal.handle->getGoalStatus().status;
+  const bool started = status == actionlib_msgs::GoalStatus::ACTIVE ||
+                       status == actionlib_msgs::GoalStatus::PREEMPTING;
+  if (started && have_odom_)
+  {
+    const PostureErrors errors = postureErrors(robot_, goal.pose);
+    result.reached = outcome == Outcome::kSucceeded;
+    result.position_error = errors.rho;
+    result.yaw_error = errors.yaw_error;
+    result.elapsed = (ros::Time::now() - goal.accepted).toSec();
+  }
+  switch (outcome)
+  {
+    case Outcome::kSucceeded:
+      goal.handle->setSucceeded(result, text);
+      break;
+    case Outcome::kAborted:
+      goal.handle->setAborted(result, text);
+      break;
+    case Outcome::kCanceled:
+      goal.handle->setCanceled(result, text);
+      break;
+  }
+}
+
+void PostureController::reconfigureCallback(PostureControllerConfig& config, uint32_t /*level*/)
+{
+  ControllerParams candidate = params_;
+  candidate.gains = { config.K1, config.K2, config.K3 };
+  candidate.xy_tolerance = config.xy_tolerance;
+  candidate.yaw_tolerance = config.yaw_tolerance;
+  candidate.max_wheel_speed = config.max_wheel_speed;
+  const std::string error = candidate.validate();
+  if (!error.empty())
+  {
+    ROS_ERROR("dynamic_reconfigure refused: %s; the previous values stay", error.c_str());
+    config.K1 = params_.gains.k1;
+    config.K2 = params_.gains.k2;
+    config.K3 = params_.gains.k3;
+    config.xy_tolerance = params_.xy_tolerance;
+    config.yaw_tolerance = params_.yaw_tolerance;
+    config.max_wheel_speed = params_.max_wheel_speed;
+    return;
+  }
+  const std::string gain_error = law_.setGains(candidate.gains);
+  if (!gain_error.empty())  // cannot happen after validate(); kept as a guard
+  {
+    ROS_ERROR("dynamic_reconfigure refused: %s", gain_error.c_str());
+    return;
+  }
+  const bool changed = candidate.gains.k1 != params_.gains.k1 || candidate.gains.k2 != params_.gains.k2 ||
+                       candidate.gains.k3 != params_.gains.k3 || candidate.xy_tolerance != params_.xy_tolerance ||
+                       candidate.yaw_tolerance != params_.yaw_tolerance ||
+                       candidate.max_wheel_speed != params_.max_wheel_speed;
+  params_ = candidate;
+  if (changed)
+  {
+    ROS_INFO("reconfigured: K1 %g, K2 %g, K3 %g, tolerances %g m / %g rad, max wheel speed %g rad/s",
+             params_.gains.k1, params_.gains.k2, params_.gains.k3, params_.xy_tolerance, params_.yaw_tolerance,
+             params_.max_wheel_speed);
+  }
+}
+
+void PostureController::publishWheels(const WheelSpeeds& wheels, const ros::Time& stamp)
+{
+  diffbot_msgs::WheelVelocities msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = "base_link";
+  if (std::isfinite(wheels.right) && std::isfinite(wheels.left))
+  {
+    msg.right = wheels.right;
+    msg.left = wheels.left;
+  }
+  else
+  {
+    ROS_ERROR_THROTTLE(kWarnThrottlePeriod, "non-finite wheel command replaced by zero");
+  }
+  wheel_pub_.publish(msg);
+}
+
+void PostureController::scheduleNextTick(const ros::Time& now)
+{
+  const int64_t now_ns = static_cast<int64_t>(now.toNSec());
+  const int64_t next_ns = (now_ns / control_period_ns_ + 1) * control_period_ns_;
+  ros::Duration delay;
+  delay.fromNSec(next_ns - now_ns);
+  control_timer_.stop();
+  control_timer_.setPeriod(delay);
+  control_timer_.start();
+}
+
+void PostureController::controlTimerCallback(const ros::TimerEvent& /*event*/)
+{
+  const ros::Time now = ros::Time::now();
+  // Before anything is published: a lockstep simulator waits for this tick's wheel_cmd, so the clock
+  // cannot pass the next tick before the timer is armed for it.
+  scheduleNextTick(now);
+  resolvePendingGoal();
+
+  diffbot_msgs::ControllerState state;
+  state.header.stamp = now;
+  state.header.frame_id = odomFrame();
+  if (active_)
+  {
+    state.goal.header.stamp = active_->accepted;
+    state.goal.header.frame_id = odomFrame();
+    state.goal.pose.position.x = active_->pose.x;
+    state.goal.pose.position.y = active_->pose.y;
+    state.goal.pose.orientation.z = std::sin(active_->pose.yaw / 2.0);
+    state.goal.pose.orientation.w = std::cos(active_->pose.yaw / 2.0);
+  }
+
+  if (!have_odom_)
+  {
+    // Nothing is commanded before the first odometry.
+    state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
+    state.message = "waiting for the first odometry on " + odom_sub_.getTopic();
+    state_pub_.publish(state);
+    return;
+  }
+
+  const double odom_age = (now - last_odom_time_).toSec();
+  if (odom_age > params_.odom_timeout)
+  {
+    std::ostringstream text;
+    text << "odometry on " << odom_sub_.getTopic() << " is " << odom_age << " s old (odom_timeout "
+         << params_.odom_timeout << " s): commanding zero until it returns";
+    if (!odom_stale_)
+    {
+      ROS_WARN("%s", text.str().c_str());
+      odom_stale_ = true;
+    }
+    state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
+    state.message = text.str();
+    publishWheels({}, now);
+    state_pub_.publish(state);
+    return;
+  }
+  if (odom_stale_)
+  {
+    ROS_INFO("odometry on %s is back: control resumes", odom_sub_.getTopic().c_str());
+    odom_stale_ = false;
+  }
+
+  if (!active_)
+  {
+    state.status = diffbot_msgs::ControllerState::IDLE;
+    state.message = "no goal";
+    publishWheels({}, now);
+    state_pub_.publish(state);
+    return;
+  }
+
+  const PostureErrors errors = postureErrors(robot_, active_->pose);
+  state.rho = errors.rho;
+  state.alpha = errors.alpha;
+  state.delta = errors.delta;
+  state.yaw_error = errors.yaw_error;
+
+  if (!active_->reached && goalReached(robot_, robot_velocity_, active_->pose, params_.xy_tolerance,
+                                       params_.yaw_tolerance, kStoppingTime))
+  {
+    active_->reached = true;
+    const double elapsed = (now - active_->accepted).toSec();
+    ROS_INFO("%s reached after %.3f s: position error %.4f m, yaw error %.4f rad", active_->source.c_str(), elapsed,
+             errors.rho, errors.yaw_error);
+    finish(*active_, Outcome::kSucceeded, "reached");
+  }
+
+  if (active_->reached)
+  {
+    state.status = diffbot_msgs::ControllerState::REACHED;
+    state.message = "goal reached: holding";
+    publishWheels({}, now);
+    state_pub_.publish(state);
+    return;
+  }
+
+  const WheelCommand command = limitWheelSpeeds(law_.command(errors), params_.wheel_radius,
+                                                params_.wheel_separation, params_.max_wheel_speed);
+  state.status = diffbot_msgs::ControllerState::ACTIVE;
+  state.message = "driving to the goal";
+  state.v = command.body.v;
+  state.omega = command.body.omega;
+  state.wheel_right = command.wheels.right;
+  state.wheel_left = command.wheels.left;
+  publishWheels(command.wheels, now);
+  state_pub_.publish(state);
+
+  if (active_->handle)
+  {
+    diffbot_msgs::GoToPoseFeedback feedback;
+    feedback.rho = errors.rho;
+    feedback.alpha = errors.alpha;
+    feedback.delta = errors.delta;
+    active_->handle->publishFeedback(feedback);
+  }
+}
+
+}  // namespace diffbot_control

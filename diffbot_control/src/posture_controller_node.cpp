@@ -1,0 +1,28 @@
+// posture_controller_node: drives the robot to a goal posture with the law of Cerkala et al. (2015).
+
+#include <ros/ros.h>
+
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+
+#include "diffbot_control/posture_controller.h"
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "posture_controller");
+  ros::NodeHandle nh;  // the robot's namespace: topics, action and the keys of diffbot.yaml
+  ros::NodeHandle private_nh("~");
+  std::unique_ptr<diffbot_control::PostureController> controller;
+  try
+  {
+    controller = std::make_unique<diffbot_control::PostureController>(nh, private_nh);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    ROS_FATAL("%s", e.what());
+    return EXIT_FAILURE;
+  }
+  ros::spin();
+  return EXIT_SUCCESS;
+}
