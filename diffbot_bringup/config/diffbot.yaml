@@ -35,8 +35,11 @@ wheel_loop_gain: 2.0
 max_traction_force: 1.5
 
 # ---- posture controller (paper section III) -------------------------------------------
-K1: 1.0                      # gain on rho in v = K1 rho cos(alpha) [1/s]
-K2: 3.0                      # gain on alpha in omega (eq 24) [1/s]
+# The paper gives no gains. K1 and K2 scaled together (K3 fixed) trace the same path faster until
+# the wheel-speed limit; 2 / 6 / 2 reaches the paper's points in 3-6 s and keeps the reversing
+# start for A (1 / 3 / 2 takes 6-10 s). All three must be > 0 (Lyapunov argument of Aicardi et al.).
+K1: 2.0                      # gain on rho in v = K1 rho cos(alpha) [1/s]
+K2: 6.0                      # gain on alpha in omega (eq 24) [1/s]
 K3: 2.0                      # weight of delta in omega (eq 24) [-]
 control_rate: 50.0           # controller timer [Hz]
 xy_tolerance: 0.005          # goal reached when rho below this [m]

@@ -6,6 +6,7 @@
 <launch>
   <arg name="ns" default="/" doc="robot namespace (/: global); topics and TF live inside it"/>
   <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="lockstep" default="false" doc="simulator waits for the controller's command at every control period: repeatable runs at any speed"/>
   <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
   <arg name="rviz" default="false" doc="open rviz with rviz/diffbot.rviz"/>
   <arg name="record" default="false" doc="record the plotted topics with rosbag into results_dir"/>
@@ -17,6 +18,7 @@
     <arg name="ns" value="$(arg ns)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="record" value="false"/>
     <arg name="publish_clock" value="$(arg publish_clock)"/>
   </include>

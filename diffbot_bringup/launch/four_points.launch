@@ -14,7 +14,8 @@
   <arg name="ns" default="/" doc="robot namespace (&quot;/&quot;: global; roslaunch refuses an empty ns)"/>
   <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
   <arg name="scenario" default="$(find diffbot_bringup)/config/four_points.yaml" doc="scenario YAML"/>
-  <arg name="realtime_factor" default="5.0" doc="simulated s per wall s (5: the four goals take ~7 s of wall time and the 0.5 s sim-time timeouts of sim and controller are 0.1 s wall, robust on a loaded machine); 0 = as fast as possible"/>
+  <arg name="lockstep" default="true" doc="simulator waits for the controller's command at every control period: repeatable runs at any speed"/>
+  <arg name="realtime_factor" default="0.0" doc="simulated s per wall s; 0 = as fast as possible (with lockstep the result does not depend on the speed)"/>
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="record" default="false" doc="rosbag the plotted topics into results_dir/diffbot.bag"/>
   <arg name="results_dir" default="$(env PWD)/results" doc="where the CSV files (and the bag) go"/>
@@ -24,6 +25,7 @@
     <arg name="ns" value="$(arg ns)"/>
     <arg name="config" value="$(arg config)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="record" value="$(arg record)"/>
     <arg name="results_dir" value="$(arg results_dir)"/>

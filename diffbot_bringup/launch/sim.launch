@@ -4,6 +4,7 @@
 <launch>
   <arg name="ns" default="/" doc="robot namespace (/: global); topics and TF live inside it"/>
   <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="lockstep" default="false" doc="simulator waits for the controller's command at every control period: repeatable runs at any speed"/>
   <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
   <arg name="rviz" default="false" doc="open rviz (diffbot.launch draws the full scene)"/>
   <arg name="record" default="false" doc="record the plotted topics with rosbag into results_dir"/>
@@ -15,6 +16,7 @@
   <group ns="$(arg ns)">
     <rosparam file="$(arg config)" command="load"/>
     <param name="realtime_factor" value="$(arg realtime_factor)" type="double"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
     <!-- each robot has its own TF tree: frames stay odom/base_link, topics are <ns>/tf -->
     <remap from="/tf" to="tf"/>
     <remap from="/tf_static" to="tf_static"/>

@@ -58,6 +58,7 @@ ControllerParams readControllerParams(const ros::NodeHandle& nh)
   reader.readDouble("yaw_tolerance", params.yaw_tolerance);
   reader.readDouble("max_wheel_speed", params.max_wheel_speed);
   reader.readDouble("odom_timeout", params.odom_timeout);
+  reader.readBool("lockstep", params.lockstep, false);
   diffbot_sim::ModelParams model;
   diffbot_sim::readModelParams(reader, model);
   params.wheel_radius = model.wheel_radius;
@@ -134,7 +135,15 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
   {
     odom_frame_ = stripSlash(msg->header.frame_id);
   }
+  odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
+  if (deferred_tick_ && odom_stamp_ >= *deferred_tick_)
+  {
+    // The one place a callback computes: the lockstep simulator waits for this tick's command.
+    const ros::Time tick = *deferred_tick_;
+    deferred_tick_.reset();
+    controlStep(tick);
+  }
 }
 
 void PostureController::goalCallback(const geometry_msgs::PoseStamped::ConstPtr& msg)
@@ -267,7 +276,7 @@ void PostureController::activate(Goal goal, const Pose2D& pose_in_odom)
     finish(*active_, Outcome::kCanceled, "preempted by a new goal");
   }
   goal.pose = pose_in_odom;
-  goal.accepted = ros::Time::now();
+  goal.accepted = ros::Time();  // set by the first control tick that drives it
   goal.reached = false;
   if (goal.handle)
   {
@@ -291,7 +300,7 @@ void PostureController::refuse(Goal& goal, const std::string& reason)
   }
 }
 
-void PostureController::finish(Goal& goal, Outcome outcome, const std::string& text)
+void PostureController::finish(Goal& goal, Outcome outcome, const std::string& text, const ros::Time& now)
 {
   if (!goal.handle)
   {
@@ -308,7 +317,8 @@ void PostureController::finish(Goal& goal, Outcome outcome, const std::string& t
     result.reached = outcome == Outcome::kSucceeded;
     result.position_error = errors.rho;
     result.yaw_error = errors.yaw_error;
-    result.elapsed = (ros::Time::now() - goal.accepted).toSec();
+    const ros::Time end = now.isZero() ? ros::Time::now() : now;
+    result.elapsed = goal.accepted.isZero() ? 0.0 : (end - goal.accepted).toSec();
   }
   switch (outcome)
   {
@@ -396,11 +406,29 @@ void PostureController::controlTimerCallback(const ros::TimerEvent& /*event*/)
   // Before anything is published: a lockstep simulator waits for this tick's wheel_cmd, so the clock
   // cannot pass the next tick before the timer is armed for it.
   scheduleNextTick(now);
+  if (params_.lockstep && have_odom_ && odom_stamp_ < now)
+  {
+    // Lockstep: /clock of this tick came before the odometry stamped with it (two connections, no
+    // order). Compute when that odometry arrives, so a tick never depends on arrival order.
+    deferred_tick_ = now;
+    return;
+  }
+  controlStep(now);
+}
+
+void PostureController::controlStep(const ros::Time& now)
+{
   resolvePendingGoal();
 
   diffbot_msgs::ControllerState state;
   state.header.stamp = now;
   state.header.frame_id = odomFrame();
+  if (active_ && active_->accepted.isZero())
+  {
+    // Time is counted from the first tick that drives the goal, not from its arrival between ticks,
+    // so elapsed times are whole control periods and repeatable.
+    active_->accepted = now;
+  }
   if (active_)
   {
     state.goal.header.stamp = active_->accepted;
@@ -465,7 +493,7 @@ void PostureController::controlTimerCallback(const ros::TimerEvent& /*event*/)
     const double elapsed = (now - active_->accepted).toSec();
     ROS_INFO("%s reached after %.3f s: position error %.4f m, yaw error %.4f rad", active_->source.c_str(), elapsed,
              errors.rho, errors.yaw_error);
-    finish(*active_, Outcome::kSucceeded, "reached");
+    finish(*active_, Outcome::kSucceeded, "reached", now);
   }
 
   if (active_->reached)

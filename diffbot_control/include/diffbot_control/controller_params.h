@@ -26,6 +26,7 @@ struct ControllerParams
   double odom_timeout = 0.5;      ///< command zero when odometry is older than this [s]
   double wheel_radius = 0.033;    ///< r [m]
   double wheel_separation = 0.16; ///< L [m]
+  bool lockstep = false;          ///< compute each tick from the odometry stamped at that tick
 
   /**
    * \brief Checks every value: finite and > 0.

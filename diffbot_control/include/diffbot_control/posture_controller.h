@@ -75,7 +75,7 @@ private:
     std::string field_prefix;              ///< name of the pose field in refusals
     ros::WallTime wait_deadline;           ///< end of the wait for tf2 [wall clock]
     Pose2D pose;                           ///< the goal in odom, once accepted [m, m, rad]
-    ros::Time accepted;                    ///< acceptance time [ROS time]
+    ros::Time accepted;                    ///< first control tick that drove it (zero before) [ROS time]
     bool reached = false;                  ///< reached and reported; the robot is held
   };
 
@@ -92,6 +92,8 @@ private:
   void actionCancelCallback(GoalHandle handle);
   void reconfigureCallback(PostureControllerConfig& config, uint32_t level);
   void controlTimerCallback(const ros::TimerEvent& event);
+  /// One control period at the given tick: errors, law, wheel_cmd, controller_state, action feedback.
+  void controlStep(const ros::Time& now);
   /// Re-arms the one-shot control timer for the next multiple of the control period after now.
   void scheduleNextTick(const ros::Time& now);
 
@@ -104,7 +106,8 @@ private:
   /// Logs one warning and, for action goals, aborts it with the reason. The active goal is untouched.
   void refuse(Goal& goal, const std::string& reason);
   /// Sends the action result of a goal (no-op for topic goals).
-  void finish(Goal& goal, Outcome outcome, const std::string& text);
+  /// \param now the control tick for results sent from it; zero: the current time
+  void finish(Goal& goal, Outcome outcome, const std::string& text, const ros::Time& now = ros::Time());
   /// Publishes wheel_cmd; non-finite values become zero.
   void publishWheels(const WheelSpeeds& wheels, const ros::Time& stamp);
   /// The frame goals are expressed in by the controller (odometry's frame).
@@ -137,6 +140,8 @@ private:
   Pose2D robot_;
   BodyVelocity robot_velocity_;  ///< measured v [m/s], omega [rad/s] (odom twist, base_link)
   ros::Time last_odom_time_;
+  ros::Time odom_stamp_;                  ///< header stamp of the latest odometry [sim time]
+  std::optional<ros::Time> deferred_tick_;  ///< lockstep tick waiting for its odometry
   std::string odom_frame_ = kDefaultOdomFrame;
   bool odom_stale_ = false;
 
