@@ -117,6 +117,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(scenario_exit_code_test PRIVATE SCENARIO_RUNNER_EXE="$<TARGET_FILE:scenario_runner>")
   # ==== end section: scenario tests =====================================================
 
+  # ==== section: reliability tests (owner: reliability) =================================
+  # ==== end section: reliability tests ==================================================
+
   # ==== section: description tests (owner: visual) ======================================
   # URDF <-> config/diffbot.yaml consistency (offline gtest; DIFFBOT_URDF / DIFFBOT_YAML override)
   find_package(urdf REQUIRED)
