@@ -115,9 +115,28 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(scenario_exit_code_test ${catkin_LIBRARIES})
   add_dependencies(scenario_exit_code_test scenario_runner ${catkin_EXPORTED_TARGETS})
   target_compile_definitions(scenario_exit_code_test PRIVATE SCENARIO_RUNNER_EXE="$<TARGET_FILE:scenario_runner>")
+
+  # Lockstep repeatability: four_points.launch twice in lockstep at full speed (each with its own
+  # master), byte-identical goal_*.csv and summary.csv; bounds the wall time of one run.
+  add_rostest_gtest(lockstep_repeat_test test/lockstep_repeat.test test/lockstep_repeat_test.cpp)
+  target_link_libraries(lockstep_repeat_test ${catkin_LIBRARIES})
+  add_dependencies(lockstep_repeat_test scenario_runner ${catkin_EXPORTED_TARGETS})
   # ==== end section: scenario tests =====================================================
 
   # ==== section: reliability tests (owner: reliability) =================================
+  # The controller alone, the test as its simulator: odometry stops and returns; the controller's
+  # /diagnostics turn ERROR, controller_state ODOM_TIMEOUT, wheel_cmd zero, then it recovers.
+  # diagnostic_msgs comes with diffbot_sim's diagnostic_updater (not named here: diffbot_bringup's
+  # package.xml is not ours to change).
+  add_rostest_gtest(reliability_odom_loss_test test/reliability_odom_loss.test test/reliability_odom_loss_test.cpp)
+  target_link_libraries(reliability_odom_loss_test ${catkin_LIBRARIES})
+  add_dependencies(reliability_odom_loss_test ${catkin_EXPORTED_TARGETS})
+  # Rates of odom, joint_states and wheel_cmd at realtime_factor 1 and 5: rostest's hztest (average
+  # rate in sim time) and reliability_rates_test (average and every interval on the header stamps).
+  add_rostest_gtest(reliability_rates_test test/reliability_rates.test test/reliability_rates_test.cpp)
+  target_link_libraries(reliability_rates_test ${catkin_LIBRARIES})
+  add_dependencies(reliability_rates_test ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/reliability_rates_fast.test DEPENDENCIES reliability_rates_test)
   # ==== end section: reliability tests ==================================================
 
   # ==== section: description tests (owner: visual) ======================================

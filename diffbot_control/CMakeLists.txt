@@ -8,6 +8,8 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS
   actionlib
   actionlib_msgs
+  diagnostic_msgs
+  diagnostic_updater
   diffbot_msgs
   diffbot_sim
   dynamic_reconfigure
@@ -27,6 +29,8 @@ catkin_package(
   CATKIN_DEPENDS
     actionlib
     actionlib_msgs
+    diagnostic_msgs
+    diagnostic_updater
     diffbot_msgs
     diffbot_sim
     dynamic_reconfigure

@@ -29,4 +29,8 @@ PY
 # gtests and rostests. Failures are read from the XML below, not from make's status.
 catkin_make -C "$ws" run_tests -j1 >"$ws/test.log" 2>&1
 echo "tests: log in $ws/test.log"
+
+# A short run of each fuzz target (libFuzzer, ASan, UBSan); one JUnit case per target.
+FUZZ_SECONDS="${FUZZ_SECONDS:-10}" "$root/tools/fuzz.sh" "$results/fuzz" >"$ws/fuzz.log" 2>&1
+echo "fuzz: log in $ws/fuzz.log"
 /usr/bin/python3 "$root/tools/summarize_results.py" "$results"

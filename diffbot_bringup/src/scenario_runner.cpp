@@ -4,7 +4,9 @@
 #include <diffbot_sim/param_reader.h>
 #include <ros/callback_queue.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <filesystem>
 #include <limits>
 #include <system_error>
@@ -40,6 +42,23 @@ constexpr double kRestVelocityTolerance = 1e-3;
 constexpr double kControllerStartTolerance = 1e-3;
 /// A controller_state belongs to the goal being run when its goal position is this close [m].
 constexpr double kGoalMatchTolerance = 1e-6;
+/// Wall-clock deadline for the messages that complete the last rows of a goal (wheel_cmd,
+/// controller_state and joint_states stamped at or after the last row) [s].
+constexpr double kFlushTimeout = 5.0;
+/// Messages of each topic kept between goals: the goal's first tick can be stamped at or before the
+/// runner's clock when it sends the goal, so that tick's odometry and joint_states may already be
+/// in (100 Hz odometry: 1 s) [messages].
+constexpr size_t kPreGoalHistory = 100;
+
+/// Drops the oldest entries of a map by stamp beyond kPreGoalHistory.
+template <typename Map>
+void trimHistory(Map& by_stamp)
+{
+  while (by_stamp.size() > kPreGoalHistory)
+  {
+    by_stamp.erase(by_stamp.begin());
+  }
+}
 /// Subscriber queue of the sampled topics: covers the odometry between two polls at any
 /// realtime factor (100 Hz odometry at 100x gives 10 messages per wall ms) [messages].
 constexpr uint32_t kQueueSize = 1000;
@@ -202,7 +221,6 @@ bool ScenarioRunner::resetToStart(std::string& error)
     error = set_pose_client_.getService() + " refused: " + srv.response.message;
     return false;
   }
-  latest_.wheel_ref = MeasuredWheels{};  // set_pose zeroes the simulator's wheel references
   const size_t count_at_call = latest_.odom_count;
   ros::Time at_start;
   const bool odom_ok = spinUntil(
@@ -274,9 +292,18 @@ GoalSummary ScenarioRunner::runGoal(const ScenarioGoal& goal)
   action_goal.target_pose.pose.orientation.z = std::sin(goal.pose.yaw / 2.0);
   action_goal.target_pose.pose.orientation.w = std::cos(goal.pose.yaw / 2.0);
 
-  recording_ = Recording{};
+  // Only stamps define the rows: the start is the stamp of the controller's first tick on the goal
+  // (found in the controller states), whatever the wall time at which the goal got there.
+  Recording next;  // keeps the messages received before the goal was sent
+  next.odom = std::move(recording_.odom);
+  next.commands = std::move(recording_.commands);
+  next.states = std::move(recording_.states);
+  next.joints = std::move(recording_.joints);
+  recording_ = std::move(next);
   recording_.target = goal.pose;
-  recording_.start = action_goal.target_pose.header.stamp;
+  recording_.time_limit = goal.time_limit;
+  recording_.sent = action_goal.target_pose.header.stamp;
+  recording_.previous_accepted = latest_.accepted;
   recording_.active = true;
   action_->sendGoal(action_goal);
 
@@ -285,8 +312,10 @@ GoalSummary ScenarioRunner::runGoal(const ScenarioGoal& goal)
   ros::Time last_clock = ros::Time::now();
   ros::WallTime last_clock_change = ros::WallTime::now();
   std::string why_not;
+  bool timed_out = false;
   const bool done = spinUntil(
       [&] {
+        flushRows(false);
         if (action_->getState().isDone())
         {
           return true;
@@ -302,15 +331,16 @@ GoalSummary ScenarioRunner::runGoal(const ScenarioGoal& goal)
           why_not = "the simulated clock stopped for " + formatNumber(kClockStallTimeout) + " s (wall)";
           return true;
         }
-        if ((now - recording_.start).toSec() > goal.time_limit)
+        const ros::Time origin = recording_.start.isZero() ? recording_.sent : recording_.start;
+        if ((now - origin).toSec() > goal.time_limit)
         {
           why_not = "time limit of " + formatNumber(goal.time_limit) + " s (sim) exceeded";
+          timed_out = true;
           return true;
         }
         return false;
       },
       wall_guard);
-  recording_.active = false;
   if (!done && why_not.empty())
   {
     why_not = ros::ok() ? "wall-clock guard of " + formatNumber(wall_guard) + " s exceeded" : "ROS shut down";
@@ -325,7 +355,21 @@ GoalSummary ScenarioRunner::runGoal(const ScenarioGoal& goal)
     reached = state == actionlib::SimpleClientGoalState::SUCCEEDED && result && result->reached;
     if (reached)
     {
-      time_to_reach = result->elapsed;
+      // The REACHED tick's controller_state may arrive after the result: it closes the rows.
+      if (!spinUntil(
+              [this] {
+                updateGoalTicks();
+                return !recording_.reached.isZero();
+              },
+              kFlushTimeout) &&
+          ros::ok())
+      {
+        ROS_WARN_STREAM("scenario_runner: goal " << goal.name << ": no controller_state reporting it reached within "
+                                                 << kFlushTimeout << " s; time_to_reach from the action result");
+      }
+      time_to_reach = recording_.reached.isZero() || recording_.start.isZero() ?
+                          result->elapsed :
+                          (recording_.reached - recording_.start).toSec();
     }
     else
     {
@@ -341,6 +385,34 @@ GoalSummary ScenarioRunner::runGoal(const ScenarioGoal& goal)
                                                << kCancelTimeout << " s");
     }
   }
+
+  // The last row: the REACHED tick, the time limit, or (any other failure) the latest odometry.
+  if (reached && !recording_.reached.isZero())
+  {
+    recording_.end = recording_.reached;
+  }
+  else if (timed_out && !recording_.start.isZero())
+  {
+    recording_.end = recording_.start + ros::Duration(goal.time_limit);
+  }
+  else
+  {
+    recording_.end = latest_.odom ? latest_.odom->header.stamp : ros::Time::now();
+  }
+  if (!spinUntil(
+          [this] {
+            flushRows(false);
+            return rowsCompleteUpToEnd();
+          },
+          kFlushTimeout) &&
+      ros::ok())
+  {
+    ROS_WARN_STREAM("scenario_runner: goal " << goal.name << ": the messages completing the rows up to "
+                                             << recording_.end << " s did not arrive within " << kFlushTimeout
+                                             << " s; the last rows use what arrived");
+  }
+  flushRows(true);
+  recording_.active = false;
 
   const size_t from_joints = fillWheelSpeeds(recording_.samples, recording_.stamps_ns, recording_.joints,
                                              wheel_radius_, wheel_separation_);
@@ -424,55 +496,161 @@ int ScenarioRunner::run()
   return kExitGoalMissed;
 }
 
+bool ScenarioRunner::stateOfGoal(const diffbot_msgs::ControllerState& state) const
+{
+  // The acceptance stamp tells this goal from an earlier one with the same target.
+  return (state.status == diffbot_msgs::ControllerState::ACTIVE ||
+          state.status == diffbot_msgs::ControllerState::REACHED) &&
+         state.goal.header.stamp > recording_.previous_accepted &&
+         std::hypot(state.goal.pose.position.x - recording_.target.x, state.goal.pose.position.y - recording_.target.y) <=
+             kGoalMatchTolerance;
+}
+
+void ScenarioRunner::updateGoalTicks()
+{
+  // States arrive in stamp order; the earliest of this goal is its first tick. Only states not
+  // older than the last flushed row are kept, and the start is found before any row is flushed.
+  for (const auto& entry : recording_.states)
+  {
+    const diffbot_msgs::ControllerState& state = *entry.second;
+    if (!stateOfGoal(state))
+    {
+      continue;
+    }
+    if (recording_.start.isZero())
+    {
+      recording_.start = state.header.stamp;
+    }
+    if (recording_.reached.isZero() && state.status == diffbot_msgs::ControllerState::REACHED)
+    {
+      recording_.reached = state.header.stamp;
+      return;
+    }
+  }
+}
+
+bool ScenarioRunner::rowsCompleteUpToEnd() const
+{
+  const int64_t end_ns = static_cast<int64_t>(recording_.end.toNSec());
+  const auto reaches_end = [end_ns](const auto& by_stamp) {
+    return !by_stamp.empty() && by_stamp.rbegin()->first >= end_ns;
+  };
+  const bool odom_done = latest_.odom != nullptr && latest_.odom->header.stamp >= recording_.end &&
+                         (recording_.odom.empty() || recording_.odom.front()->header.stamp > recording_.end);
+  return odom_done && (recording_.start.isZero() ||
+                       (reaches_end(recording_.commands) && reaches_end(recording_.states) &&
+                        reaches_end(recording_.joints)));
+}
+
+void ScenarioRunner::flushRows(bool closing)
+{
+  updateGoalTicks();
+  if (recording_.start.isZero())
+  {
+    return;  // rows before the goal's first tick are not written; their odometry waits
+  }
+  // Value with the largest stamp <= t of a map by stamp, or nullptr.
+  const auto at_or_before = [](const auto& by_stamp, int64_t t_ns) -> const auto* {
+    auto it = by_stamp.upper_bound(t_ns);
+    return it == by_stamp.begin() ? nullptr : &std::prev(it)->second;
+  };
+  const auto reaches = [](const auto& by_stamp, int64_t t_ns) {
+    return !by_stamp.empty() && by_stamp.rbegin()->first >= t_ns;
+  };
+  // Erases the entries older than the latest one with stamp <= t.
+  const auto prune = [](auto& by_stamp, int64_t t_ns) {
+    auto it = by_stamp.upper_bound(t_ns);
+    if (it != by_stamp.begin())
+    {
+      by_stamp.erase(by_stamp.begin(), std::prev(it));
+    }
+  };
+  const int64_t start_ns = static_cast<int64_t>(recording_.start.toNSec());
+  // No row after the REACHED tick or the time limit, even before the goal is closed.
+  int64_t end_ns = start_ns + static_cast<int64_t>(ros::Duration(recording_.time_limit).toNSec());
+  if (!recording_.reached.isZero())
+  {
+    end_ns = std::min(end_ns, static_cast<int64_t>(recording_.reached.toNSec()));
+  }
+  if (!recording_.end.isZero())
+  {
+    end_ns = std::min(end_ns, static_cast<int64_t>(recording_.end.toNSec()));
+  }
+  while (!recording_.odom.empty())
+  {
+    const nav_msgs::Odometry& odom = *recording_.odom.front();
+    const int64_t t_ns = static_cast<int64_t>(odom.header.stamp.toNSec());
+    if (t_ns < start_ns || t_ns > end_ns)
+    {
+      recording_.odom.pop_front();  // before the first tick, or after the last row
+      continue;
+    }
+    const bool ready = reaches(recording_.commands, t_ns) && reaches(recording_.states, t_ns) &&
+                       reaches(recording_.joints, t_ns);
+    if (!ready && !closing)
+    {
+      return;
+    }
+    Sample sample;
+    sample.t = (odom.header.stamp - recording_.start).toSec();
+    sample.x = odom.pose.pose.position.x;
+    sample.y = odom.pose.pose.position.y;
+    const auto& q = odom.pose.pose.orientation;
+    sample.phi = yawFromQuaternion(q.x, q.y, q.z, q.w);
+    sample.v = odom.twist.twist.linear.x;
+    sample.omega = odom.twist.twist.angular.z;
+    if (const MeasuredWheels* command = at_or_before(recording_.commands, t_ns))
+    {
+      sample.wheel_ref_right = command->right;
+      sample.wheel_ref_left = command->left;
+    }
+    const diffbot_msgs::ControllerState::ConstPtr* state = at_or_before(recording_.states, t_ns);
+    const bool state_of_goal = state != nullptr && stateOfGoal(**state);
+    sample.rho = state_of_goal ? (*state)->rho : kNaN;
+    sample.alpha = state_of_goal ? (*state)->alpha : kNaN;
+    sample.delta = state_of_goal ? (*state)->delta : kNaN;
+    recording_.samples.push_back(sample);
+    recording_.stamps_ns.push_back(t_ns);
+    recording_.odom.pop_front();
+    // Later rows have larger stamps: only the latest command and state <= t can still be needed.
+    prune(recording_.commands, t_ns);
+    prune(recording_.states, t_ns);
+  }
+}
+
 void ScenarioRunner::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
 {
   latest_.odom = msg;
   ++latest_.odom_count;
-  if (!recording_.active || msg->header.stamp < recording_.start)
+  recording_.odom.push_back(msg);
+  while (!recording_.active && recording_.odom.size() > kPreGoalHistory)
   {
-    return;
+    recording_.odom.pop_front();
   }
-  Sample sample;
-  sample.t = (msg->header.stamp - recording_.start).toSec();
-  sample.x = msg->pose.pose.position.x;
-  sample.y = msg->pose.pose.position.y;
-  const auto& q = msg->pose.pose.orientation;
-  sample.phi = yawFromQuaternion(q.x, q.y, q.z, q.w);
-  sample.v = msg->twist.twist.linear.x;
-  sample.omega = msg->twist.twist.angular.z;
-  sample.wheel_ref_right = latest_.wheel_ref.right;
-  sample.wheel_ref_left = latest_.wheel_ref.left;
-  // rho, alpha, delta only from a state of this goal: one that is about the target and sent after it.
-  const diffbot_msgs::ControllerState::ConstPtr& state = latest_.state;
-  const bool state_of_goal =
-      state != nullptr && state->header.stamp >= recording_.start &&
-      (state->status == diffbot_msgs::ControllerState::ACTIVE ||
-       state->status == diffbot_msgs::ControllerState::REACHED) &&
-      std::hypot(state->goal.pose.position.x - recording_.target.x, state->goal.pose.position.y - recording_.target.y) <=
-          kGoalMatchTolerance;
-  sample.rho = state_of_goal ? state->rho : kNaN;
-  sample.alpha = state_of_goal ? state->alpha : kNaN;
-  sample.delta = state_of_goal ? state->delta : kNaN;
-  recording_.samples.push_back(sample);
-  recording_.stamps_ns.push_back(static_cast<int64_t>(msg->header.stamp.toNSec()));
 }
 
 void ScenarioRunner::wheelCmdCallback(const diffbot_msgs::WheelVelocities::ConstPtr& msg)
 {
-  latest_.wheel_ref = MeasuredWheels{msg->right, msg->left};
+  recording_.commands[static_cast<int64_t>(msg->header.stamp.toNSec())] = MeasuredWheels{msg->right, msg->left};
+  if (!recording_.active)
+  {
+    trimHistory(recording_.commands);
+  }
 }
 
 void ScenarioRunner::controllerStateCallback(const diffbot_msgs::ControllerState::ConstPtr& msg)
 {
   latest_.state = msg;
+  latest_.accepted = std::max(latest_.accepted, msg->goal.header.stamp);
+  recording_.states[static_cast<int64_t>(msg->header.stamp.toNSec())] = msg;
+  if (!recording_.active)
+  {
+    trimHistory(recording_.states);
+  }
 }
 
 void ScenarioRunner::jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg)
 {
-  if (!recording_.active)
-  {
-    return;
-  }
   MeasuredWheels wheels;
   bool have_right = false;
   bool have_left = false;
@@ -492,6 +670,10 @@ void ScenarioRunner::jointStatesCallback(const sensor_msgs::JointState::ConstPtr
   if (have_right && have_left)
   {
     recording_.joints[static_cast<int64_t>(msg->header.stamp.toNSec())] = wheels;
+    if (!recording_.active)
+    {
+      trimHistory(recording_.joints);
+    }
   }
 }
 

@@ -85,10 +85,14 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
         nh_, "go_to_pose", [this](GoalHandle handle) { actionGoalCallback(handle); },
         [this](GoalHandle handle) { actionCancelCallback(handle); }, false)
   , reconfigure_server_(reconfigure_mutex_, private_nh_)
+  , diagnostics_(nh_, private_nh_)
 {
   wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kQueueSize);
   state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kQueueSize);
-  odom_sub_ = nh_.subscribe("odom", kQueueSize, &PostureController::odomCallback, this);
+  // tcpNoDelay: in lockstep the simulator waits for the reply to every odometry message, and
+  // Nagle's algorithm with delayed ACKs would hold small messages for tens of milliseconds.
+  odom_sub_ = nh_.subscribe("odom", kQueueSize, &PostureController::odomCallback, this,
+                            ros::TransportHints().tcpNoDelay());
   goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::goalCallback, this);
 
   // dynamic_reconfigure starts from the YAML values, not from the .cfg defaults.
@@ -102,6 +106,14 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   reconfigure_server_.updateConfig(config);
   reconfigure_server_.setCallback(
       [this](PostureControllerConfig& changed, uint32_t level) { reconfigureCallback(changed, level); });
+
+  diagnostics_.setHardwareID(kDiagnosticsHardwareId);
+  expected_wheel_cmd_rate_ = params_.control_rate;
+  wheel_cmd_frequency_ = std::make_unique<diagnostic_updater::HeaderlessTopicDiagnostic>(
+      kWheelCmdDiagnosticName, diagnostics_,
+      diagnostic_updater::FrequencyStatusParam(&expected_wheel_cmd_rate_, &expected_wheel_cmd_rate_,
+                                               kWheelCmdRateTolerance, kWheelCmdRateWindow));
+  diagnostics_.add(kStatusDiagnosticName, this, &PostureController::statusDiagnostics);
 
   action_server_.start();
   control_period_ns_ = std::max<int64_t>(1, std::llround(1.0e9 / params_.control_rate));
@@ -137,15 +149,13 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
   }
   odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
-  if (deferred_tick_ && odom_stamp_ >= *deferred_tick_)
+  if (params_.lockstep && isControlTick(odom_stamp_) && odom_stamp_ > last_tick_)
   {
-    // The one place a callback computes: the lockstep simulator waits for this tick's command.
-    const ros::Time tick = *deferred_tick_;
-    deferred_tick_.reset();
-    controlStep(tick);
+    // Lockstep: the odometry stamped at a tick drives that tick, whatever the order in which it
+    // and /clock arrive. The one place a callback computes: the simulator waits for this command.
+    controlStep(odom_stamp_);
   }
 }
-
 void PostureController::goalCallback(const geometry_msgs::PoseStamped::ConstPtr& msg)
 {
   Goal goal;
@@ -387,6 +397,60 @@ void PostureController::publishWheels(const WheelSpeeds& wheels, const ros::Time
     ROS_ERROR_THROTTLE(kWarnThrottlePeriod, "non-finite wheel command replaced by zero");
   }
   wheel_pub_.publish(msg);
+  wheel_cmd_frequency_->tick();
+}
+
+void PostureController::publishState(const diffbot_msgs::ControllerState& state)
+{
+  have_state_ = true;
+  last_status_ = state.status;
+  last_message_ = state.message;
+  state_pub_.publish(state);
+}
+
+void PostureController::statusDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  if (!have_odom_)
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no odometry on " + odom_sub_.getTopic());
+  }
+  else if (have_state_ && last_status_ == diffbot_msgs::ControllerState::ODOM_TIMEOUT)
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, last_message_);
+  }
+  else
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, have_state_ ? last_message_ : "starting");
+  }
+  if (have_odom_)
+  {
+    status.add("odometry age [s]", (ros::Time::now() - last_odom_time_).toSec());
+  }
+  status.add("odom_timeout [s]", params_.odom_timeout);
+  std::string name = "none yet";
+  if (have_state_)
+  {
+    switch (last_status_)
+    {
+      case diffbot_msgs::ControllerState::IDLE:
+        name = "IDLE";
+        break;
+      case diffbot_msgs::ControllerState::ACTIVE:
+        name = "ACTIVE";
+        break;
+      case diffbot_msgs::ControllerState::REACHED:
+        name = "REACHED";
+        break;
+      case diffbot_msgs::ControllerState::ODOM_TIMEOUT:
+        name = "ODOM_TIMEOUT";
+        break;
+      default:
+        name = std::to_string(last_status_);
+        break;
+    }
+  }
+  status.add("status", name);
+  status.add("goal", active_ ? describePose(active_->pose) : std::string("none"));
 }
 
 void PostureController::scheduleNextTick(const ros::Time& now)
@@ -406,17 +470,33 @@ void PostureController::controlTimerCallback(const ros::TimerEvent& /*event*/)
   // Before anything is published: a lockstep simulator waits for this tick's wheel_cmd, so the clock
   // cannot pass the next tick before the timer is armed for it.
   scheduleNextTick(now);
-  if (params_.lockstep && have_odom_ && odom_stamp_ < now)
+  if (params_.lockstep && have_odom_)
   {
-    // Lockstep: /clock of this tick came before the odometry stamped with it (two connections, no
-    // order). Compute when that odometry arrives, so a tick never depends on arrival order.
-    deferred_tick_ = now;
-    return;
+    // Lockstep ticks are driven by the odometry stamped at them (odomCallback). The timer only
+    // acts when that odometry is overdue, to report ODOM_TIMEOUT and command zero.
+    if (last_tick_ >= now || (now - odom_stamp_).toSec() <= params_.odom_timeout)
+    {
+      return;
+    }
   }
   controlStep(now);
 }
 
+bool PostureController::isControlTick(const ros::Time& stamp) const
+{
+  const int64_t ns = static_cast<int64_t>(stamp.toNSec());
+  const int64_t nearest = (ns + control_period_ns_ / 2) / control_period_ns_ * control_period_ns_;
+  return std::abs(ns - nearest) <= kTickToleranceNs;
+}
+
 void PostureController::controlStep(const ros::Time& now)
+{
+  last_tick_ = now;
+  publishControl(now);
+  diagnostics_.update();  // publishes at its own period (~diagnostic_period of ROS time)
+}
+
+void PostureController::publishControl(const ros::Time& now)
 {
   resolvePendingGoal();
 
@@ -444,7 +524,7 @@ void PostureController::controlStep(const ros::Time& now)
     // Nothing is commanded before the first odometry.
     state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
     state.message = "waiting for the first odometry on " + odom_sub_.getTopic();
-    state_pub_.publish(state);
+    publishState(state);
     return;
   }
 
@@ -462,7 +542,7 @@ void PostureController::controlStep(const ros::Time& now)
     state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
     state.message = text.str();
     publishWheels({}, now);
-    state_pub_.publish(state);
+    publishState(state);
     return;
   }
   if (odom_stale_)
@@ -476,7 +556,7 @@ void PostureController::controlStep(const ros::Time& now)
     state.status = diffbot_msgs::ControllerState::IDLE;
     state.message = "no goal";
     publishWheels({}, now);
-    state_pub_.publish(state);
+    publishState(state);
     return;
   }
 
@@ -501,7 +581,7 @@ void PostureController::controlStep(const ros::Time& now)
     state.status = diffbot_msgs::ControllerState::REACHED;
     state.message = "goal reached: holding";
     publishWheels({}, now);
-    state_pub_.publish(state);
+    publishState(state);
     return;
   }
 
@@ -514,7 +594,7 @@ void PostureController::controlStep(const ros::Time& now)
   state.wheel_right = command.wheels.right;
   state.wheel_left = command.wheels.left;
   publishWheels(command.wheels, now);
-  state_pub_.publish(state);
+  publishState(state);
 
   if (active_->handle)
   {

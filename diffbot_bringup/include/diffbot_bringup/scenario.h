@@ -35,7 +35,7 @@ struct ScenarioGoal
 {
   std::string name;         ///< letters, digits, '_' or '-'; names the CSV file goal_<name>.csv
   Pose2D pose;              ///< target posture in the odom frame
-  double time_limit = 0.0;  ///< time allowed from sending the goal to its result [s, sim time]
+  double time_limit = 0.0;  ///< time allowed from the goal's first controller tick to its result [s, sim time]
 };
 
 /**
@@ -75,14 +75,14 @@ std::string loadScenarioFile(const std::string& path, Scenario& scenario);
 /// \brief One row of goal_<NAME>.csv (see kGoalCsvHeader).
 struct Sample
 {
-  double t = 0.0;                ///< time since the goal was sent [s, sim time]
+  double t = 0.0;                ///< odom stamp minus the stamp of the goal's first controller tick [s, sim time]
   double x = 0.0;                ///< [m]
   double y = 0.0;                ///< [m]
   double phi = 0.0;              ///< yaw [rad]
   double v = 0.0;                ///< linear velocity from odom twist [m/s]
   double omega = 0.0;            ///< angular velocity from odom twist [rad/s]
-  double wheel_ref_right = 0.0;  ///< latest commanded right wheel speed [rad/s]
-  double wheel_ref_left = 0.0;   ///< latest commanded left wheel speed [rad/s]
+  double wheel_ref_right = 0.0;  ///< right wheel speed of the wheel_cmd with the largest stamp <= t [rad/s]
+  double wheel_ref_left = 0.0;   ///< left wheel speed of the wheel_cmd with the largest stamp <= t [rad/s]
   double wheel_right = 0.0;      ///< actual right wheel speed [rad/s]
   double wheel_left = 0.0;       ///< actual left wheel speed [rad/s]
   double rho = 0.0;              ///< distance to the goal from controller_state [m]
@@ -128,7 +128,7 @@ struct GoalSummary
   std::string goal;                ///< goal name
   Pose2D target;                   ///< goal posture [m, m, rad]
   bool reached = false;            ///< the controller reported the goal reached
-  double time_to_reach = 0.0;      ///< from sending the goal to reaching it [s, sim time]; NaN when not reached
+  double time_to_reach = 0.0;      ///< from the goal's first controller tick to the tick that reached it [s, sim time]; NaN when not reached
   double position_error = 0.0;     ///< distance from the final odom position to the goal [m]; NaN without samples
   double yaw_error = 0.0;          ///< goal yaw minus final yaw, wrapped to (-pi, pi] [rad]; NaN without samples
   double path_length = 0.0;        ///< see pathLength() [m]
@@ -140,7 +140,7 @@ struct GoalSummary
  * \param goal the goal
  * \param samples the goal's rows
  * \param reached whether the controller reported the goal reached
- * \param time_to_reach time from sending to reaching [s, sim time], ignored (NaN) when not reached
+ * \param time_to_reach time from the first controller tick to reaching [s, sim time], ignored (NaN) when not reached
  */
 GoalSummary summarize(const ScenarioGoal& goal, const std::vector<Sample>& samples, bool reached,
                       double time_to_reach);

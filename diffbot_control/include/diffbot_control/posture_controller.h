@@ -2,6 +2,8 @@
 
 #include <actionlib/server/action_server.h>
 #include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
 #include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/GoToPoseAction.h>
 #include <dynamic_reconfigure/server.h>
@@ -11,6 +13,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -30,6 +33,18 @@ constexpr char kDefaultOdomFrame[] = "odom";
 constexpr double kWarnThrottlePeriod = 5.0;
 /// Queue length of the subscriptions and publications [messages].
 constexpr uint32_t kQueueSize = 10;
+/// A stamp within this of k / control_rate is on the tick grid (stamps are whole ns) [ns].
+constexpr int64_t kTickToleranceNs = 1000;
+/// Hardware id of the controller's diagnostics on /diagnostics.
+constexpr char kDiagnosticsHardwareId[] = "posture_controller";
+/// Name of the diagnostic task reporting the controller's status and the odometry age.
+constexpr char kStatusDiagnosticName[] = "controller status";
+/// Name of the diagnostic task reporting the publication rate of wheel_cmd.
+constexpr char kWheelCmdDiagnosticName[] = "wheel_cmd";
+/// Accepted relative deviation of the wheel_cmd rate from control_rate (diagnostics) [-].
+constexpr double kWheelCmdRateTolerance = 0.1;
+/// Number of diagnostic periods the wheel_cmd rate is averaged over [-].
+constexpr int kWheelCmdRateWindow = 5;
 
 /**
  * \brief Reads the controller's keys (K1, K2, K3, control_rate, xy_tolerance, yaw_tolerance,
@@ -50,6 +65,11 @@ ControllerParams readControllerParams(const ros::NodeHandle& nh);
  * another frame are brought into odom through tf2 (once, when they are accepted). A new valid goal,
  * from either path, preempts the current one; an invalid goal is refused and the current one runs
  * on. Gains, tolerances and max_wheel_speed are reconfigurable at run time on the private namespace.
+ *
+ * Diagnostics (diagnostic_updater, hardware id "posture_controller", on /diagnostics every
+ * ~diagnostic_period of ROS time): the frequency of wheel_cmd against control_rate, and the
+ * "controller status": OK in IDLE, ACTIVE and REACHED with the odometry age, ERROR while the
+ * odometry is stale (ODOM_TIMEOUT) or has never arrived.
  */
 class PostureController
 {
@@ -92,8 +112,16 @@ private:
   void actionCancelCallback(GoalHandle handle);
   void reconfigureCallback(PostureControllerConfig& config, uint32_t level);
   void controlTimerCallback(const ros::TimerEvent& event);
-  /// One control period at the given tick: errors, law, wheel_cmd, controller_state, action feedback.
+  /// One control period at the given tick: the outputs (publishControl), then the diagnostics.
   void controlStep(const ros::Time& now);
+  /// True when a stamp lies on the control tick grid k / control_rate (within kTickToleranceNs).
+  bool isControlTick(const ros::Time& stamp) const;
+  /// Errors, law, wheel_cmd, controller_state and action feedback of one control tick.
+  void publishControl(const ros::Time& now);
+  /// Publishes controller_state and keeps its status and message for the diagnostics.
+  void publishState(const diffbot_msgs::ControllerState& state);
+  /// Diagnostic task: the controller status (ERROR on ODOM_TIMEOUT) and the odometry age.
+  void statusDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
   /// Re-arms the one-shot control timer for the next multiple of the control period after now.
   void scheduleNextTick(const ros::Time& now);
 
@@ -130,6 +158,13 @@ private:
   boost::recursive_mutex reconfigure_mutex_;
   dynamic_reconfigure::Server<PostureControllerConfig> reconfigure_server_;
 
+  diagnostic_updater::Updater diagnostics_;
+  double expected_wheel_cmd_rate_ = 0.0;  ///< control_rate, referenced by wheel_cmd_frequency_ [Hz]
+  std::unique_ptr<diagnostic_updater::HeaderlessTopicDiagnostic> wheel_cmd_frequency_;
+  bool have_state_ = false;          ///< a controller_state has been published
+  uint8_t last_status_ = 0;          ///< status of the latest controller_state
+  std::string last_message_;         ///< message of the latest controller_state
+
   /// One-shot timer re-armed at every tick for the next multiple of the control period, so the ticks
   /// fall on the same instants as a lockstep simulator's control ticks (whatever the start time).
   ros::Timer control_timer_;
@@ -141,7 +176,7 @@ private:
   BodyVelocity robot_velocity_;  ///< measured v [m/s], omega [rad/s] (odom twist, base_link)
   ros::Time last_odom_time_;
   ros::Time odom_stamp_;                  ///< header stamp of the latest odometry [sim time]
-  std::optional<ros::Time> deferred_tick_;  ///< lockstep tick waiting for its odometry
+  ros::Time last_tick_;                   ///< the last tick computed [sim time]
   std::string odom_frame_ = kDefaultOdomFrame;
   bool odom_stale_ = false;
 

@@ -1,0 +1,260 @@
+// Odometry loss and recovery of posture_controller_node, which runs alone: this test is its
+// simulator. It publishes /clock and the odometry of a robot at rest at the origin, sends a goal
+// ahead (so the controller commands non-zero wheel speeds), then stops the odometry while the clock
+// runs on, and checks the diagnostics on /diagnostics (ERROR), controller_state (ODOM_TIMEOUT) and
+// wheel_cmd (zero, finite); then resumes the odometry and checks that the controller recovers.
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <diffbot_msgs/ControllerState.h>
+#include <diffbot_msgs/WheelVelocities.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ros_fixture.h"
+
+namespace
+{
+using diffbot_test::waitFor;
+
+constexpr double kWallTimeout = 30.0;       ///< deadline of each condition [s, wall]
+constexpr double kStartTime = 1.0;          ///< first /clock the test publishes [s, sim]
+constexpr double kWorldStep = 0.01;         ///< /clock and odometry period (odom_rate 100 Hz) [s, sim]
+constexpr double kWallPerStep = 0.004;      ///< wall time between world steps (about 2.5x real time) [s]
+constexpr double kGoalX = 0.5;              ///< goal ahead of the robot at rest [m]
+constexpr double kZeroCommand = 0.0;        ///< wheel command while odometry is stale: exactly zero [rad/s]
+constexpr double kMovingCommand = 1e-3;     ///< |wheel command| taken as "driving" [rad/s]
+constexpr char kControllerHardwareId[] = "posture_controller";
+constexpr char kStatusTaskSuffix[] = ": controller status";
+
+/// The test's world: /clock and the odometry of a robot at rest, paced in wall time.
+class OdomLoss : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    ASSERT_TRUE(nh_.getParam("odom_timeout", odom_timeout_));
+    ASSERT_TRUE(nh_.getParam("control_rate", control_rate_));
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+    goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("goal", 10, true);
+    wheel_sub_ = nh_.subscribe("wheel_cmd", 1000, &OdomLoss::wheelCallback, this);
+    state_sub_ = nh_.subscribe("controller_state", 1000, &OdomLoss::stateCallback, this);
+    diagnostics_sub_ = nh_.subscribe("/diagnostics", 100, &OdomLoss::diagnosticsCallback, this);
+    ASSERT_TRUE(run([&] {
+      return clock_pub_.getNumSubscribers() > 0 && odom_pub_.getNumSubscribers() > 0 &&
+             goal_pub_.getNumSubscribers() > 0 && wheel_sub_.getNumPublishers() > 0 &&
+             state_sub_.getNumPublishers() > 0 && diagnostics_sub_.getNumPublishers() > 0;
+    }))
+        << "posture_controller_node did not connect";
+  }
+
+  /// Steps the world (clock, odometry if on) until the condition holds or the wall deadline passes.
+  bool run(const std::function<bool()>& condition)
+  {
+    ros::WallTime next_step;
+    return waitFor(
+        [&] {
+          if (ros::WallTime::now() >= next_step)
+          {
+            step();
+            next_step = ros::WallTime::now() + ros::WallDuration(kWallPerStep);
+          }
+          return condition();
+        },
+        kWallTimeout);
+  }
+
+  void step()
+  {
+    time_ += kWorldStep;
+    rosgraph_msgs::Clock clock;
+    clock.clock = ros::Time(time_);
+    clock_pub_.publish(clock);
+    if (publish_odom_)
+    {
+      nav_msgs::Odometry odom;
+      odom.header.stamp = clock.clock;
+      odom.header.frame_id = "odom";
+      odom.child_frame_id = "base_link";
+      odom.pose.pose.orientation.w = 1.0;
+      odom_pub_.publish(odom);
+    }
+  }
+
+  void wheelCallback(const diffbot_msgs::WheelVelocities& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    wheels_.push_back(msg);
+  }
+
+  void stateCallback(const diffbot_msgs::ControllerState& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_ = msg;
+    have_state_ = true;
+  }
+
+  void diagnosticsCallback(const diagnostic_msgs::DiagnosticArray& msg)
+  {
+    const std::string suffix = kStatusTaskSuffix;
+    for (const diagnostic_msgs::DiagnosticStatus& status : msg.status)
+    {
+      if (status.hardware_id == kControllerHardwareId && status.name.size() >= suffix.size() &&
+          status.name.compare(status.name.size() - suffix.size(), suffix.size(), suffix) == 0)
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        diagnostic_ = status;
+        diagnostic_stamp_ = msg.header.stamp;
+        ++diagnostic_count_;
+      }
+    }
+  }
+
+  /// True when a controller-status diagnostic stamped after `after` has the level.
+  bool diagnosticIs(uint8_t level, const ros::Time& after)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return diagnostic_count_ > 0 && diagnostic_stamp_ > after && diagnostic_.level == level;
+  }
+
+  bool diagnosticIsNot(uint8_t level, const ros::Time& after)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return diagnostic_count_ > 0 && diagnostic_stamp_ > after && diagnostic_.level != level;
+  }
+
+  bool stateIs(uint8_t status, const ros::Time& after)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return have_state_ && state_.header.stamp > after && state_.status == status;
+  }
+
+  bool stateIsNot(uint8_t status, const ros::Time& after)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return have_state_ && state_.header.stamp > after && state_.status != status;
+  }
+
+  /// True when a wheel_cmd stamped after `after` drives (is non-zero).
+  bool drivingAfter(const ros::Time& after)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const diffbot_msgs::WheelVelocities& w : wheels_)
+    {
+      if (w.header.stamp > after && (std::abs(w.right) > kMovingCommand || std::abs(w.left) > kMovingCommand))
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  ros::NodeHandle nh_;
+  ros::Publisher clock_pub_;
+  ros::Publisher odom_pub_;
+  ros::Publisher goal_pub_;
+  ros::Subscriber wheel_sub_;
+  ros::Subscriber state_sub_;
+  ros::Subscriber diagnostics_sub_;
+  double odom_timeout_ = 0.0;
+  double control_rate_ = 0.0;
+  double time_ = kStartTime;
+  bool publish_odom_ = false;
+
+  std::mutex mutex_;
+  std::vector<diffbot_msgs::WheelVelocities> wheels_;
+  diffbot_msgs::ControllerState state_;
+  bool have_state_ = false;
+  diagnostic_msgs::DiagnosticStatus diagnostic_;
+  ros::Time diagnostic_stamp_;
+  size_t diagnostic_count_ = 0;
+};
+
+TEST_F(OdomLoss, ErrorWhileOdometryStopsAndRecoveryWhenItReturns)
+{
+  using diagnostic_msgs::DiagnosticStatus;
+  using diffbot_msgs::ControllerState;
+
+  // No odometry yet: ERROR "no odometry".
+  ASSERT_TRUE(run([&] { return diagnosticIs(DiagnosticStatus::ERROR, ros::Time(kStartTime)); }))
+      << "no ERROR diagnostic before the first odometry";
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    EXPECT_NE(diagnostic_.message.find("no odometry"), std::string::npos) << diagnostic_.message;
+  }
+
+  // Odometry at rest and a goal ahead: ACTIVE, non-zero commands, diagnostics OK.
+  publish_odom_ = true;
+  const ros::Time odom_start(time_);
+  geometry_msgs::PoseStamped goal;
+  goal.header.frame_id = "odom";
+  goal.pose.position.x = kGoalX;
+  goal.pose.orientation.w = 1.0;
+  goal_pub_.publish(goal);
+  ASSERT_TRUE(run([&] { return stateIs(ControllerState::ACTIVE, odom_start); })) << "the goal was not driven";
+  const ros::Time active(time_);
+  ASSERT_TRUE(run([&] { return diagnosticIs(DiagnosticStatus::OK, active); }))
+      << "diagnostics not OK while driving";
+  ASSERT_TRUE(drivingAfter(odom_start));
+
+  // Odometry stops, the clock runs on.
+  publish_odom_ = false;
+  const ros::Time stop(time_);
+  ASSERT_TRUE(run([&] { return stateIs(ControllerState::ODOM_TIMEOUT, stop); }))
+      << "controller_state never reported ODOM_TIMEOUT";
+  const ros::Time timed_out(time_);
+  ASSERT_TRUE(run([&] { return diagnosticIs(DiagnosticStatus::ERROR, timed_out); }))
+      << "the controller's diagnostics did not turn ERROR while odometry was stale";
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    EXPECT_NE(diagnostic_.message.find("odom_timeout"), std::string::npos) << diagnostic_.message;
+  }
+  EXPECT_GE((timed_out - stop).toSec(), odom_timeout_) << "ODOM_TIMEOUT before odom_timeout";
+
+  // Odometry resumes: recovery by itself.
+  publish_odom_ = true;
+  const ros::Time resume(time_);
+  ASSERT_TRUE(run([&] { return stateIsNot(ControllerState::ODOM_TIMEOUT, resume); }))
+      << "ODOM_TIMEOUT did not clear when odometry returned";
+  const ros::Time recovered(time_);
+  ASSERT_TRUE(run([&] { return diagnosticIsNot(DiagnosticStatus::ERROR, recovered); }))
+      << "diagnostics stayed ERROR after odometry returned";
+  ASSERT_TRUE(run([&] { return drivingAfter(resume); })) << "the controller did not drive again";
+
+  // Every wheel_cmd from odom_timeout (plus one control period) after the stop until the resume:
+  // zero and finite.
+  const ros::Duration control_period(1.0 / control_rate_);
+  const ros::Time zero_from = stop + ros::Duration(odom_timeout_) + control_period;
+  std::lock_guard<std::mutex> lock(mutex_);
+  size_t checked = 0;
+  for (const diffbot_msgs::WheelVelocities& w : wheels_)
+  {
+    if (w.header.stamp < zero_from || w.header.stamp > resume)
+    {
+      continue;
+    }
+    ++checked;
+    EXPECT_TRUE(std::isfinite(w.right) && std::isfinite(w.left)) << "at " << w.header.stamp;
+    EXPECT_EQ(w.right, kZeroCommand) << "at " << w.header.stamp;
+    EXPECT_EQ(w.left, kZeroCommand) << "at " << w.header.stamp;
+  }
+  EXPECT_GT(checked, 0u) << "no wheel_cmd while odometry was stale";
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "reliability_odom_loss_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
