@@ -137,6 +137,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(reliability_rates_test ${catkin_LIBRARIES})
   add_dependencies(reliability_rates_test ${catkin_EXPORTED_TARGETS})
   add_rostest(test/reliability_rates_fast.test DEPENDENCIES reliability_rates_test)
+  # A burst of goals (newest wins, clean preemption) and a killed, respawned controller.
+  add_rostest_gtest(reliability_faults_test test/reliability_faults.test test/reliability_faults_test.cpp)
+  target_link_libraries(reliability_faults_test ${catkin_LIBRARIES})
+  add_dependencies(reliability_faults_test ${catkin_EXPORTED_TARGETS})
   # ==== end section: reliability tests ==================================================
 
   # ==== section: description tests (owner: visual) ======================================

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
-# Benchmarks: Google Benchmark of the model library, and the simulator node's wall time per
-# simulated second at realtime_factor 0 (as fast as it can). Results: results/bench_model.json.
+# Benchmarks, printed as one table and written to results/bench.csv (name,value,unit):
+#   model step and simulated second (Google Benchmark, one core), roscpp ping-pong round trip,
+#   real-time factor of the simulator alone and with the controller in its own process (paced
+#   and lockstep), peak memory of each node, and the four-point experiment end to end.
+#   tools/bench.sh            full run (a few minutes)
+#   tools/bench.sh --smoke    short windows: checks that every benchmark runs and the table is complete
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
@@ -8,10 +12,90 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
 out="${BENCH_RESULTS:-$root/results}"
+smoke=0; [ "${1:-}" = "--smoke" ] && smoke=1
+window=5; pings=5000; min_time=0.5
+if [ $smoke = 1 ]; then window=1; pings=500; min_time=0.05; fi
 mkdir -p "$out"
-# shellcheck disable=SC1091
 set +u; source "$ws/devel/setup.bash"; set -u
+csv="$out/bench.csv"
+echo "name,value,unit" >"$csv"
+row() { echo "$1,$2,$3" >>"$csv"; printf '  %-52s %10s %s\n' "$1" "$2" "$3"; }
+fail() { echo "bench: FAILED: $*"; exit 1; }
+
+# Our own master on a free port, so a running ROS system is not disturbed.
+port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("",0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI="http://localhost:$port"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null; done; sleep 1;
+            for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; }
+trap cleanup EXIT
+rosmaster --core -p "$port" >/dev/null 2>&1 & pids+=($!)
+for _ in $(seq 100); do rosparam list >/dev/null 2>&1 && break; sleep 0.1; done
+rosparam list >/dev/null 2>&1 || fail "no master on port $port"
+
+echo "bench: $(date -u +%Y-%m-%dT%H:%MZ) on $(nproc) cores ($(uname -m)), results in $csv"
+# 1. Model (Google Benchmark, pinned to one core).
 bench="$ws/devel/lib/diffbot_sim/bench_diff_drive_model"
-[ -x "$bench" ] || { echo "bench: $bench not built (CATKIN_ENABLE_TESTING=ON builds it)"; exit 1; }
-taskset -c 0 "$bench" --benchmark_out="$out/bench_model.json" --benchmark_out_format=json ${BENCH_ARGS:-}
-"$root/tools/sim_speed.sh"
+[ -x "$bench" ] || fail "$bench not built"
+taskset -c 0 "$bench" --benchmark_min_time="$min_time" --benchmark_out="$out/bench_model.json" \
+  --benchmark_out_format=json >/dev/null 2>&1 || fail "bench_diff_drive_model"
+/usr/bin/python3 - "$out/bench_model.json" >>"$csv.tmp" <<'PY' || fail "reading bench_model.json"
+import json, sys
+runs = {b['name']: b for b in json.load(open(sys.argv[1]))['benchmarks']}
+scale = {'ns': 1.0, 'us': 1e3, 'ms': 1e6}
+for name, label, unit, div in [('BM_ModelStep', 'model step (RK4; CPU)', 'ns', 1.0),
+                               ('BM_SimulatedSecond', 'one simulated second at 1 kHz (CPU)', 'us', 1e3),
+                               ('BM_SimulatorPeriod', 'simulator period: 10 steps + watchdog (CPU)', 'us', 1e3)]:
+    b = runs[name]
+    print(f"{label},{b['cpu_time'] * scale[b['time_unit']] / div:.3g},{unit}")
+PY
+while IFS=, read -r n v u; do row "$n" "$v" "$u"; done <"$csv.tmp"; rm -f "$csv.tmp"
+
+# 2. Round trip of one roscpp message between two processes.
+rosrun diffbot_sim ping_pong pong >/dev/null 2>&1 & pong=$!; pids+=($pong)
+rt=$(rosrun diffbot_sim ping_pong ping "$pings" 2>&1) || fail "ping_pong: $rt"
+kill -INT $pong 2>/dev/null
+row "ping-pong round trip median (tcpNoDelay)" "$(echo "$rt" | sed -E 's/.*median ([0-9.]+) us.*/\1/')" us
+row "ping-pong round trip p99" "$(echo "$rt" | sed -E 's/.*p99 ([0-9.]+) us.*/\1/')" us
+
+# 3. Real-time factors: start a configuration, read /clock against the wall clock.
+rtf_of() {  # ns, extra roslaunch args...
+  local ns=$1; shift
+  roslaunch -p "$port" diffbot_bringup "$@" ns:="$ns" >"$out/bench_$ns.log" 2>&1 & local l=$!; pids+=($l)
+  local r; r=$(rosrun diffbot_sim rtf_meter "$window" 2 2>&1) || { kill -INT $l; fail "rtf_meter ($ns): $r"; }
+  echo "$(peak_kb "$ns" diffbot_sim_node) $(peak_kb "$ns" posture_controller_node)" >"$out/bench_peak_$ns"
+  kill -INT $l 2>/dev/null; wait $l 2>/dev/null
+  rosparam delete /use_sim_time >/dev/null 2>&1
+  echo "$r" | sed -E 's/.*RTF ([0-9.]+).*/\1/'
+}
+peak_kb() {  # namespace, executable -> VmHWM [kB] (peak resident memory); roslaunch names the log <ns>-<node>
+  local pid; pid=$(pgrep -f "$2 .*__log:=[^ ]*/$1-" | head -n 1)
+  [ -n "$pid" ] && awk '/VmHWM/ {print $2}' "/proc/$pid/status" 2>/dev/null || echo nan
+}
+row "RTF simulator alone at realtime_factor 1" "$(rtf_of b_sim1 sim.launch realtime_factor:=1)" x
+row "RTF simulator alone as fast as possible" "$(rtf_of b_sim0 sim.launch realtime_factor:=0)" x
+row "RTF sim + controller (processes) paced at factor 0" "$(rtf_of b_paced diffbot.launch realtime_factor:=0)" x
+row "RTF sim + controller (processes) lockstep" "$(rtf_of b_lock diffbot.launch lockstep:=true realtime_factor:=0)" x
+read -r peak_sim peak_ctl <"$out/bench_peak_b_lock"
+row "peak memory diffbot_sim_node (VmHWM)" "$peak_sim" kB
+row "peak memory posture_controller_node (VmHWM)" "$peak_ctl" kB
+
+# 4. The four-point experiment end to end (start-up included), lockstep at full speed.
+start=$(date +%s%N)
+roslaunch -p "$port" diffbot_bringup four_points.launch ns:=b_four results_dir:="$out/bench_four_points" \
+  >"$out/bench_four_points.log" 2>&1 || fail "four_points.launch"
+end=$(date +%s%N)
+[ -s "$out/bench_four_points/summary.csv" ] || fail "four_points: no summary.csv"
+reached=$(awk -F, 'NR > 1 && $5 == 1' "$out/bench_four_points/summary.csv" | wc -l)
+row "four-point experiment: roslaunch to exit" "$(( (end - start) / 1000000 ))" ms
+row "four-point experiment: goals reached" "$reached" "of 4"
+# The runner logs "scenario ..." when it starts the first goal and one line per goal result.
+goals_ms=$(sed 's/\x1b\[[0-9;]*m//g' "$out/bench_four_points.log" | /usr/bin/python3 -c '
+import re, sys
+t = [float(m.group(1)) for line in sys.stdin if "scenario_runner: " in line
+     for m in [re.search(r"\[ INFO\] \[([0-9.]+)", line)] if m]
+print(f"{(t[-1] - t[0]) * 1000:.0f}" if len(t) > 1 else "nan")')
+row "four-point experiment: first goal to last result" "$goals_ms" ms
+rows=$(($(wc -l <"$csv") - 1))
+echo "bench: $rows rows"
+[ "$rows" -ge 15 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"

@@ -33,4 +33,18 @@ echo "tests: log in $ws/test.log"
 # A short run of each fuzz target (libFuzzer, ASan, UBSan); one JUnit case per target.
 FUZZ_SECONDS="${FUZZ_SECONDS:-10}" "$root/tools/fuzz.sh" "$results/fuzz" >"$ws/fuzz.log" 2>&1
 echo "fuzz: log in $ws/fuzz.log"
+
+# Benchmarks are not timed tests: a short smoke run must complete and emit its whole table.
+bench_log="$results/bench/bench_smoke.log"
+mkdir -p "$results/bench"
+BENCH_RESULTS="$ws/bench_smoke" "$root/tools/bench.sh" --smoke >"$bench_log" 2>&1
+bench_rc=$?
+/usr/bin/python3 - "$bench_log" "$bench_rc" "$results/bench/bench_smoke.xml" <<'PY'
+import sys
+from xml.sax.saxutils import escape
+log, rc, out = open(sys.argv[1]).read(), int(sys.argv[2]), sys.argv[3]
+body = '' if rc == 0 else f'<failure message="tools/bench.sh --smoke failed">{escape(log)}</failure>'
+open(out, 'w').write(f'<testsuite name="bench" tests="1"><testcase classname="bench" name="smoke">{body}</testcase></testsuite>\n')
+PY
+echo "bench smoke: $([ $bench_rc -eq 0 ] && echo ok || echo FAILED), log in $bench_log"
 /usr/bin/python3 "$root/tools/summarize_results.py" "$results"
