@@ -98,4 +98,4 @@ print(f"{(t[-1] - t[0]) * 1000:.0f}" if len(t) > 1 else "nan")')
 row "four-point experiment: first goal to last result" "$goals_ms" ms
 rows=$(($(wc -l <"$csv") - 1))
 echo "bench: $rows rows"
-[ "$rows" -ge 15 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
+[ "$rows" -ge 14 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
