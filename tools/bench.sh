@@ -77,6 +77,7 @@ row "RTF simulator alone as fast as possible" "$(rtf_of b_sim0 sim.launch realti
 row "RTF sim + controller (processes) paced at factor 0" "$(rtf_of b_paced diffbot.launch realtime_factor:=0)" x
 row "RTF sim + controller (processes) lockstep" "$(rtf_of b_lock diffbot.launch lockstep:=true realtime_factor:=0)" x
 read -r peak_sim peak_ctl <"$out/bench_peak_b_lock"
+row "RTF sim + controller (processes) lockstep without rsp/path" "$(rtf_of b_lean diffbot.launch lockstep:=true realtime_factor:=0 visualisation:=false)" x
 row "peak memory diffbot_sim_node (VmHWM)" "$peak_sim" kB
 row "peak memory posture_controller_node (VmHWM)" "$peak_ctl" kB
 
@@ -98,4 +99,4 @@ print(f"{(t[-1] - t[0]) * 1000:.0f}" if len(t) > 1 else "nan")')
 row "four-point experiment: first goal to last result" "$goals_ms" ms
 rows=$(($(wc -l <"$csv") - 1))
 echo "bench: $rows rows"
-[ "$rows" -ge 14 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
+[ "$rows" -ge 15 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"

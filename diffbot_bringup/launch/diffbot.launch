@@ -12,6 +12,7 @@
   <arg name="record" default="false" doc="record the plotted topics with rosbag into results_dir"/>
   <arg name="results_dir" default="$(env PWD)/results" doc="where the bag goes"/>
   <arg name="publish_clock" default="true" doc="false for every robot but one when several simulators run: they follow its /clock"/>
+  <arg name="visualisation" default="true" doc="robot_state_publisher and path_publisher (what rviz draws); false for the leanest loop"/>
   <arg name="respawn_controller" default="true" doc="restart the controller if it dies"/>
 
   <include file="$(find diffbot_bringup)/launch/sim.launch">
@@ -33,9 +34,10 @@
     </node>
 
     <param name="robot_description" textfile="$(find diffbot_bringup)/urdf/diffbot.urdf"/>
-    <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
-
-    <node pkg="diffbot_bringup" type="path_publisher" name="path_publisher"/>
+    <group if="$(arg visualisation)">
+      <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+      <node pkg="diffbot_bringup" type="path_publisher" name="path_publisher"/>
+    </group>
 
     <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_bringup)/rviz/diffbot.rviz">
       <remap from="/move_base_simple/goal" to="goal"/>
