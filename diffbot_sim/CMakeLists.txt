@@ -85,6 +85,11 @@ if(CATKIN_ENABLE_TESTING)
     test/test_simulator.cpp
     test/test_main.cpp
   )
+  # 1e5 simulated seconds of turning (about 30 s of CPU), a binary of its own.
+  catkin_add_gtest(test_long_run test/test_long_run.cpp test/test_main.cpp)
+  if(TARGET test_long_run)
+    target_link_libraries(test_long_run ${PROJECT_NAME}_core)
+  endif()
   if(TARGET test_diff_drive_model)
     target_link_libraries(test_diff_drive_model ${PROJECT_NAME}_core)
   endif()
