@@ -249,6 +249,53 @@ TEST_F(OdomLoss, ErrorWhileOdometryStopsAndRecoveryWhenItReturns)
   EXPECT_GT(checked, 0u) << "no wheel_cmd while odometry was stale";
 }
 
+TEST_F(OdomLoss, ClockJumpingBackResumesControlWithinTwoPeriods)
+{
+  using diffbot_msgs::ControllerState;
+  constexpr double kBeforeJump = 200.0;  ///< a clock far ahead of the earlier test's [s, sim]
+  constexpr double kAfterJump = 100.0;   ///< where the clock jumps back to [s, sim]
+  const double control_period = 1.0 / control_rate_;
+
+  // Driving on a timeline at 200 s.
+  time_ = kBeforeJump;
+  publish_odom_ = true;
+  geometry_msgs::PoseStamped goal;
+  goal.header.frame_id = "odom";
+  goal.pose.position.x = kGoalX;
+  goal.pose.orientation.w = 1.0;
+  goal_pub_.publish(goal);
+  const ros::Time start(time_);
+  ASSERT_TRUE(run([&] { return stateIs(ControllerState::ACTIVE, start) && drivingAfter(start); }))
+      << "the goal was not driven before the jump";
+
+  // The clock and the odometry jump back by 100 s: control resumes on the new timeline within
+  // two control periods (plus one world step for the odometry to arrive), and drives.
+  time_ = kAfterJump;
+  const ros::Time jump(kAfterJump);
+  const ros::Time deadline(kAfterJump + 2.0 * control_period + kWorldStep);
+  ASSERT_TRUE(run([&] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return have_state_ && state_.header.stamp > jump && state_.header.stamp < ros::Time(kBeforeJump);
+  })) << "no controller_state on the new timeline";
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    EXPECT_LE(state_.header.stamp, deadline) << "control resumed later than two periods after the jump";
+    EXPECT_EQ(state_.status, ControllerState::ACTIVE) << state_.message;
+  }
+  ASSERT_TRUE(run([&] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const diffbot_msgs::WheelVelocities& w : wheels_)
+    {
+      if (w.header.stamp > jump && w.header.stamp < ros::Time(kBeforeJump) && std::isfinite(w.right) &&
+          std::isfinite(w.left) && (std::abs(w.right) > kMovingCommand || std::abs(w.left) > kMovingCommand))
+      {
+        return true;
+      }
+    }
+    return false;
+  })) << "no finite driving command on the new timeline";
+}
+
 }  // namespace
 
 int main(int argc, char** argv)

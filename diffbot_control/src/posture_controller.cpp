@@ -147,6 +147,16 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
   {
     odom_frame_ = stripSlash(msg->header.frame_id);
   }
+  if (have_odom_ && msg->header.stamp + ros::Duration(1.0 / params_.control_rate) < odom_stamp_)
+  {
+    // Time jumped back (a simulator reset of its clock, a bag that loops): forget the old
+    // timeline, so no tick waits for a time that is now far ahead and no stale TF is used.
+    ROS_WARN("time jumped back from %.3f s to %.3f s: restarting the control ticks", odom_stamp_.toSec(),
+             msg->header.stamp.toSec());
+    last_tick_ = ros::Time();
+    tf_buffer_.clear();
+    scheduleNextTick(msg->header.stamp);
+  }
   odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
   if (params_.lockstep && isControlTick(odom_stamp_) && odom_stamp_ > last_tick_)
