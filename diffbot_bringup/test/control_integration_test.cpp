@@ -57,16 +57,7 @@ double wrap(double angle)
   return std::remainder(angle, 2.0 * M_PI);
 }
 
-geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw, const std::string& frame = "odom")
-{
-  geometry_msgs::PoseStamped goal;
-  goal.header.frame_id = frame;
-  goal.pose.position.x = x;
-  goal.pose.position.y = y;
-  goal.pose.orientation.z = std::sin(yaw / 2.0);
-  goal.pose.orientation.w = std::cos(yaw / 2.0);
-  return goal;
-}
+using diffbot_test::makeGoal;
 
 diffbot_msgs::GoToPoseGoal makeActionGoal(const geometry_msgs::PoseStamped& pose)
 {

@@ -66,10 +66,7 @@ TEST(MultiRobot, TwoNamespacedRobotsReachDifferentGoalsAtOnce)
   for (int i = 0; i < 2; ++i)
   {
     diffbot_msgs::GoToPoseGoal goal;
-    goal.target_pose.header.frame_id = "odom";
-    goal.target_pose.pose.position.x = robots[i].goal_x;
-    goal.target_pose.pose.position.y = robots[i].goal_y;
-    goal.target_pose.pose.orientation.w = 1.0;
+    goal.target_pose = diffbot_test::makeGoal(robots[i].goal_x, robots[i].goal_y);
     clients[i]->sendGoal(goal);
   }
   ASSERT_TRUE(waitFor([&] { return clients[0]->getState().isDone() && clients[1]->getState().isDone(); },

@@ -37,12 +37,7 @@ constexpr double kMaxStateRateFactor = 1.5;
 
 geometry_msgs::PoseStamped pose(double x, double y)
 {
-  geometry_msgs::PoseStamped p;
-  p.header.frame_id = "odom";
-  p.pose.position.x = x;
-  p.pose.position.y = y;
-  p.pose.orientation.w = 1.0;
-  return p;
+  return diffbot_test::makeGoal(x, y);
 }
 
 class Faults : public ::testing::Test

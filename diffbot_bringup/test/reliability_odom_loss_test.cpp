@@ -194,11 +194,7 @@ TEST_F(OdomLoss, ErrorWhileOdometryStopsAndRecoveryWhenItReturns)
   // Odometry at rest and a goal ahead: ACTIVE, non-zero commands, diagnostics OK.
   publish_odom_ = true;
   const ros::Time odom_start(time_);
-  geometry_msgs::PoseStamped goal;
-  goal.header.frame_id = "odom";
-  goal.pose.position.x = kGoalX;
-  goal.pose.orientation.w = 1.0;
-  goal_pub_.publish(goal);
+  goal_pub_.publish(diffbot_test::makeGoal(kGoalX, 0.0));
   ASSERT_TRUE(run([&] { return stateIs(ControllerState::ACTIVE, odom_start); })) << "the goal was not driven";
   const ros::Time active(time_);
   ASSERT_TRUE(run([&] { return diagnosticIs(DiagnosticStatus::OK, active); }))
@@ -259,11 +255,7 @@ TEST_F(OdomLoss, ClockJumpingBackResumesControlWithinTwoPeriods)
   // Driving on a timeline at 200 s.
   time_ = kBeforeJump;
   publish_odom_ = true;
-  geometry_msgs::PoseStamped goal;
-  goal.header.frame_id = "odom";
-  goal.pose.position.x = kGoalX;
-  goal.pose.orientation.w = 1.0;
-  goal_pub_.publish(goal);
+  goal_pub_.publish(diffbot_test::makeGoal(kGoalX, 0.0));
   const ros::Time start(time_);
   ASSERT_TRUE(run([&] { return stateIs(ControllerState::ACTIVE, start) && drivingAfter(start); }))
       << "the goal was not driven before the jump";

@@ -3,8 +3,10 @@
 // Shared helpers of the diffbot rostest integration tests: waiting on a condition with a deadline
 // (never sleep-and-hope), latest-message capture, and named tolerances.
 
+#include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -53,6 +55,21 @@ inline bool waitForSimTime(double duration, double wall_timeout)
 {
   const ros::Time start = ros::Time::now();
   return waitFor([&] { return (ros::Time::now() - start).toSec() >= duration; }, wall_timeout);
+}
+
+/**
+ * \brief A planar goal pose.
+ * \param x [m] \param y [m] \param yaw [rad] \param frame frame id of the header
+ */
+inline geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw = 0.0, const std::string& frame = "odom")
+{
+  geometry_msgs::PoseStamped goal;
+  goal.header.frame_id = frame;
+  goal.pose.position.x = x;
+  goal.pose.position.y = y;
+  goal.pose.orientation.z = std::sin(yaw / 2.0);
+  goal.pose.orientation.w = std::cos(yaw / 2.0);
+  return goal;
 }
 
 /**
