@@ -27,6 +27,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "default_params.h"
 #include "diffbot_sim/diff_drive_model.h"
 #include "diffbot_sim/model_params.h"
 #include "fuzz_input.h"
@@ -51,18 +52,7 @@ constexpr double kPi = 3.14159265358979323846;
 /// The parameters of diffbot_bringup/config/diffbot.yaml (a TurtleBot3-sized robot).
 ModelParams nominal()
 {
-  ModelParams p;
-  p.wheel_radius = 0.033;
-  p.wheel_separation = 0.160;
-  p.chassis_mass = 0.85;
-  p.wheel_mass = 0.075;
-  p.chassis_inertia = 0.003593;
-  p.wheel_inertia = 1.0e-4;
-  p.wheel_inertia_diameter = 2.31e-5;
-  p.com_offset = -0.02;
-  p.wheel_loop_gain = 2.0;
-  p.max_traction_force = 1.5;
-  return p;
+  return diffbot_sim::test::defaultParams();
 }
 
 /// What a failure report prints besides the message: the model under test, if any.
