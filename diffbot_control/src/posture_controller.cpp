@@ -479,12 +479,13 @@ void PostureController::controlTimerCallback(const ros::TimerEvent& /*event*/)
   // The tick this call serves: the clock moves in odom periods and a busy machine may run the
   // timer a clock step late, so the time is floored to the tick grid. Commands and states are
   // then stamped with the control period they belong to, one period apart.
-  const int64_t clock_ns = static_cast<int64_t>(ros::Time::now().toNSec());
+  const ros::Time clock = ros::Time::now();
   ros::Time now;
-  now.fromNSec(static_cast<uint64_t>(clock_ns / control_period_ns_ * control_period_ns_));
+  now.fromNSec(clock.toNSec() / static_cast<uint64_t>(control_period_ns_) * static_cast<uint64_t>(control_period_ns_));
   // Before anything is published: a lockstep simulator waits for this tick's wheel_cmd, so the clock
-  // cannot pass the next tick before the timer is armed for it.
-  scheduleNextTick(now);
+  // cannot pass the next tick before the timer is armed for it. The delay is measured from the
+  // clock itself (the timer counts from it), else a late firing would carry over to the next.
+  scheduleNextTick(clock);
   if (params_.lockstep && have_odom_)
   {
     // Lockstep ticks are driven by the odometry stamped at them (odomCallback). The timer only
