@@ -624,7 +624,9 @@ TEST_F(PostureControllerNode, StaleOdometryStopsTheRobotAndControlRecovers)
   w.publish_odom_ = false;
   const double stopped_at = w.time_;
   ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ODOM_TIMEOUT); }, kOdomTimeout + kReactionTime));
-  EXPECT_GE(w.time_ - stopped_at, kOdomTimeout);
+  // The world's time is a sum of doubles; a timeout exactly at odom_timeout may read 0.4999999999.
+  constexpr double kTimeEpsilon = 1e-9;  // [s], below the 1 ns resolution of ROS stamps
+  EXPECT_GE(w.time_ - stopped_at, kOdomTimeout - kTimeEpsilon);
   w.runFor(kReactionTime);
   EXPECT_EQ(w.wheel_.right, 0.0);
   EXPECT_EQ(w.wheel_.left, 0.0);
