@@ -69,7 +69,7 @@ add_dependencies(path_publisher ${catkin_EXPORTED_TARGETS})
 target_link_libraries(path_publisher ${catkin_LIBRARIES})
 install(TARGETS path_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Fig. 6-8 from a results directory; rviz recording of a bag on a virtual display
-catkin_install_python(PROGRAMS scripts/plot_results.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_results.py scripts/fleet_goals.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/record_rviz.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # ==== end section: visualisation nodes ==================================================
 

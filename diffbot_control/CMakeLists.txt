@@ -15,6 +15,8 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure
   geometry_msgs
   nav_msgs
+  nodelet
+  pluginlib
   roscpp
   tf2
   tf2_geometry_msgs
@@ -36,6 +38,8 @@ catkin_package(
     dynamic_reconfigure
     geometry_msgs
     nav_msgs
+    nodelet
+    pluginlib
     roscpp
     tf2
     tf2_geometry_msgs
@@ -59,14 +63,19 @@ target_link_libraries(${PROJECT_NAME}_core ${diffbot_sim_core_libraries})
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
 # The ROS node: topics, action, tf2, dynamic_reconfigure around the law.
-add_executable(posture_controller_node
+# It is a library (with the nodelet) that the node executable links.
+add_library(${PROJECT_NAME}_nodelet
+  src/controller_group.cpp
   src/posture_controller.cpp
-  src/posture_controller_node.cpp
+  src/posture_controller_nodelet.cpp
 )
-target_link_libraries(posture_controller_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(posture_controller_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core posture_controller_node
+add_executable(posture_controller_node src/posture_controller_node.cpp)
+target_link_libraries(posture_controller_node ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES})
+
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet posture_controller_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -74,6 +83,7 @@ install(TARGETS ${PROJECT_NAME}_core posture_controller_node
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # Unit tests of the law (no ROS master).

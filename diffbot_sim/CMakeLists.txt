@@ -10,6 +10,8 @@ find_package(catkin REQUIRED COMPONENTS
   diffbot_msgs
   geometry_msgs
   nav_msgs
+  nodelet
+  pluginlib
   roscpp
   rosgraph_msgs
   sensor_msgs
@@ -17,6 +19,7 @@ find_package(catkin REQUIRED COMPONENTS
   std_srvs
   tf2
   tf2_geometry_msgs
+  tf2_msgs
   tf2_ros
 )
 find_package(Eigen3 REQUIRED)
@@ -29,6 +32,8 @@ catkin_package(
     diffbot_msgs
     geometry_msgs
     nav_msgs
+    nodelet
+    pluginlib
     roscpp
     rosgraph_msgs
     sensor_msgs
@@ -36,6 +41,7 @@ catkin_package(
     std_srvs
     tf2
     tf2_geometry_msgs
+    tf2_msgs
     tf2_ros
   DEPENDS EIGEN3
 )
@@ -54,11 +60,17 @@ add_library(${PROJECT_NAME}_params src/param_reader.cpp)
 target_link_libraries(${PROJECT_NAME}_params ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_params ${catkin_EXPORTED_TARGETS})
 
-add_executable(${PROJECT_NAME}_node
-  src/${PROJECT_NAME}_node.cpp
+# The ROS interface (one robot or a fleet) and its nodelet; the node executable links the same library.
+add_library(${PROJECT_NAME}_nodelet
   src/sim_node.cpp
+  src/sim_nodelet.cpp
+  src/sim_robot.cpp
 )
-target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_core ${PROJECT_NAME}_params ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${PROJECT_NAME}_params ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+add_executable(${PROJECT_NAME}_node src/${PROJECT_NAME}_node.cpp)
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 # Measurement tools: roscpp round trip between two processes, and the achieved real-time factor.
@@ -68,7 +80,7 @@ add_executable(rtf_meter src/tools/rtf_meter.cpp)
 target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_params ping_pong rtf_meter
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_params ping_pong rtf_meter
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -76,6 +88,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_params
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # Unit tests of the ROS-free model library (gtest; run by run_tests_diffbot_sim_gtest).

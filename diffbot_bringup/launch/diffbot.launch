@@ -14,6 +14,9 @@
   <arg name="publish_clock" default="true" doc="false for every robot but one when several simulators run: they follow its /clock"/>
   <arg name="visualisation" default="true" doc="robot_state_publisher and path_publisher (what rviz draws); false for the leanest loop"/>
   <arg name="respawn_controller" default="true" doc="restart the controller if it dies"/>
+  <arg name="nodelet" default="false" doc="simulator and controller as nodelets in one manager (diffbot_manager): messages pass without serialisation"/>
+  <arg if="$(arg nodelet)" name="manager" value="diffbot_manager"/>
+  <arg unless="$(arg nodelet)" name="manager" value=""/>
 
   <include file="$(find diffbot_bringup)/launch/sim.launch">
     <arg name="ns" value="$(arg ns)"/>
@@ -22,16 +25,24 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="record" value="false"/>
     <arg name="publish_clock" value="$(arg publish_clock)"/>
+    <arg name="manager" value="$(arg manager)"/>
   </include>
 
   <group ns="$(arg ns)">
     <remap from="/tf" to="tf"/>
     <remap from="/tf_static" to="tf_static"/>
 
-    <node pkg="diffbot_control" type="posture_controller_node" name="posture_controller" output="screen"
-          respawn="$(arg respawn_controller)" respawn_delay="0.5">
-      <remap from="/move_base_simple/goal" to="goal"/>
-    </node>
+    <!-- A finished action goal stays in the status list for this long [s, sim]. actionlib's 5 s is
+         milliseconds of wall time at full lockstep speed: a client that lags a little would see its
+         goal vanish from the list before its result arrives and declare it LOST. -->
+    <param name="go_to_pose/status_list_timeout" value="60.0"/>
+    <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
+          output="screen" required="true"/>
+    <node unless="$(arg nodelet)" pkg="diffbot_control" type="posture_controller_node" name="posture_controller"
+          output="screen" respawn="$(arg respawn_controller)" respawn_delay="0.5"/>
+    <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="posture_controller"
+          args="load diffbot_control/PostureControllerNodelet $(arg manager) --no-bond" output="screen"
+          respawn="$(arg respawn_controller)" respawn_delay="0.5"/>
 
     <param name="robot_description" textfile="$(find diffbot_bringup)/urdf/diffbot.urdf"/>
     <group if="$(arg visualisation)">

@@ -19,6 +19,7 @@
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="record" default="false" doc="rosbag the plotted topics into results_dir/diffbot.bag"/>
   <arg name="results_dir" default="$(env PWD)/results" doc="where the CSV files (and the bag) go"/>
+  <arg name="visualisation" default="true" doc="robot_state_publisher and path_publisher; false for the leanest loop"/>
   <arg name="required" default="true" doc="end the launch when the runner ends (rostests set false)"/>
 
   <include file="$(find diffbot_bringup)/launch/diffbot.launch">
@@ -29,6 +30,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="record" value="$(arg record)"/>
     <arg name="results_dir" value="$(arg results_dir)"/>
+    <arg name="visualisation" value="$(arg visualisation)"/>
   </include>
 
   <group ns="$(arg ns)">

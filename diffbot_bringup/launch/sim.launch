@@ -1,6 +1,7 @@
 <?xml version="1.0"?>
-<!-- The simulator alone: loads the robot's YAML into its namespace and runs diffbot_sim_node,
-     which publishes odom, TF odom->base_link, joint_states and /clock. -->
+<!-- The simulator alone: loads the robot's YAML into its namespace and runs diffbot_sim_node
+     (or, with manager:=<name>, the same simulator as the nodelet diffbot_sim/SimNodelet in that
+     nodelet manager), which publishes odom, TF odom->base_link, joint_states and /clock. -->
 <launch>
   <arg name="ns" default="/" doc="robot namespace (/: global); topics and TF live inside it"/>
   <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
@@ -10,6 +11,7 @@
   <arg name="record" default="false" doc="record the plotted topics with rosbag into results_dir"/>
   <arg name="results_dir" default="$(env PWD)/results" doc="where the bag goes"/>
   <arg name="publish_clock" default="true" doc="false for every robot but one when several simulators run: they follow its /clock"/>
+  <arg name="manager" default="" doc="nodelet manager (name in the robot namespace) to load the simulator into; empty: a process of its own"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -21,7 +23,14 @@
     <remap from="/tf" to="tf"/>
     <remap from="/tf_static" to="tf_static"/>
 
-    <node pkg="diffbot_sim" type="diffbot_sim_node" name="diffbot_sim" output="screen" required="true">
+    <node if="$(eval manager == '')" pkg="diffbot_sim" type="diffbot_sim_node" name="diffbot_sim"
+          output="screen" required="true">
+      <param name="publish_clock" value="$(arg publish_clock)"/>
+    </node>
+    <!-- no bond: bondcpp's heartbeat timeouts run on ROS time, and at full lockstep speed its
+         seconds are milliseconds of wall time, so a bond would break at random -->
+    <node unless="$(eval manager == '')" pkg="nodelet" type="nodelet" name="diffbot_sim"
+          args="load diffbot_sim/SimNodelet $(arg manager) --no-bond" output="screen" required="true">
       <param name="publish_clock" value="$(arg publish_clock)"/>
     </node>
 

@@ -331,8 +331,12 @@ GoalSummary ScenarioRunner::runGoal(const ScenarioGoal& goal)
           why_not = "the simulated clock stopped for " + formatNumber(kClockStallTimeout) + " s (wall)";
           return true;
         }
+        // The limit is judged on the data, not on the clock: at full lockstep speed the runner may
+        // read its messages a little after the simulator stamped them, and a clock that has run on
+        // must not end a goal whose rows are still arriving.
+        const ros::Time data_now = latest_.odom ? std::min(now, latest_.odom->header.stamp) : now;
         const ros::Time origin = recording_.start.isZero() ? recording_.sent : recording_.start;
-        if ((now - origin).toSec() > goal.time_limit)
+        if ((data_now - origin).toSec() > goal.time_limit)
         {
           why_not = "time limit of " + formatNumber(goal.time_limit) + " s (sim) exceeded";
           timed_out = true;

@@ -5,6 +5,7 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <algorithm>
+#include <boost/make_shared.hpp>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -75,25 +76,24 @@ ControllerParams readControllerParams(const ros::NodeHandle& nh)
   return params;
 }
 
-PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
+                                     const ControllerParams& params, std::shared_ptr<tf2_ros::Buffer> tf_buffer)
   : nh_(nh)
   , private_nh_(private_nh)
-  , params_(readControllerParams(nh_))
+  , params_(params)
   , law_(params_.gains)
-  , tf_listener_(tf_buffer_)
+  , tf_buffer_(std::move(tf_buffer))
   , action_server_(
         nh_, "go_to_pose", [this](GoalHandle handle) { actionGoalCallback(handle); },
         [this](GoalHandle handle) { actionCancelCallback(handle); }, false)
   , reconfigure_server_(reconfigure_mutex_, private_nh_)
   , diagnostics_(nh_, private_nh_)
 {
-  wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kQueueSize);
-  state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kQueueSize);
-  // tcpNoDelay: in lockstep the simulator waits for the reply to every odometry message, and
-  // Nagle's algorithm with delayed ACKs would hold small messages for tens of milliseconds.
-  odom_sub_ = nh_.subscribe("odom", kQueueSize, &PostureController::odomCallback, this,
-                            ros::TransportHints().tcpNoDelay());
-  goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::goalCallback, this);
+  // Every member a callback touches is set before the first subscription: in a nodelet the
+  // manager's threads may run callbacks while this constructor is still going.
+  control_period_ns_ = std::max<int64_t>(1, std::llround(1.0e9 / params_.control_rate));
+  wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize);
+  state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize);
 
   // dynamic_reconfigure starts from the YAML values, not from the .cfg defaults.
   PostureControllerConfig config;
@@ -115,11 +115,12 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
                                                kWheelCmdRateTolerance, kWheelCmdRateWindow));
   diagnostics_.add(kStatusDiagnosticName, this, &PostureController::statusDiagnostics);
 
+  // tcpNoDelay: in lockstep the simulator waits for the reply to every odometry message, and
+  // Nagle's algorithm with delayed ACKs would hold small messages for tens of milliseconds.
+  odom_sub_ = nh_.subscribe("odom", kQueueSize, &PostureController::odomCallback, this,
+                            ros::TransportHints().tcpNoDelay());
+  goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::goalCallback, this);
   action_server_.start();
-  control_period_ns_ = std::max<int64_t>(1, std::llround(1.0e9 / params_.control_rate));
-  control_timer_ = nh_.createTimer(ros::Duration(1.0 / params_.control_rate), &PostureController::controlTimerCallback,
-                                   this, true /* oneshot */, false /* autostart */);
-  scheduleNextTick(ros::Time::now());
   ROS_INFO("posture controller ready: K1 %g, K2 %g, K3 %g, %g Hz, tolerances %g m / %g rad, max wheel speed %g "
            "rad/s; goals on %s and %s",
            params_.gains.k1, params_.gains.k2, params_.gains.k3, params_.control_rate, params_.xy_tolerance,
@@ -142,7 +143,9 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
   robot_velocity_.v = std::isfinite(v) ? v : 0.0;
   robot_velocity_.omega = std::isfinite(omega) ? omega : 0.0;
   const ros::Time now = ros::Time::now();
-  last_odom_time_ = now.isZero() ? msg->header.stamp : now;
+  // Received no earlier than stamped: where this process's clock lags the simulator's stamps (its
+  // /clock arrives on another connection or thread than the odometry), the stamp is the better time.
+  last_odom_time_ = std::max(now, msg->header.stamp);
   if (!msg->header.frame_id.empty())
   {
     odom_frame_ = stripSlash(msg->header.frame_id);
@@ -154,8 +157,7 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
     ROS_WARN("time jumped back from %.3f s to %.3f s: restarting the control ticks", odom_stamp_.toSec(),
              msg->header.stamp.toSec());
     last_tick_ = ros::Time();
-    tf_buffer_.clear();
-    scheduleNextTick(msg->header.stamp);
+    tf_buffer_->clear();
   }
   odom_stamp_ = msg->header.stamp;
   have_odom_ = true;
@@ -250,12 +252,12 @@ void PostureController::resolvePendingGoal()
   std::string tf_error;
   // A zero stamp means "the latest transform"; otherwise the transform at the goal's stamp.
   const ros::Time stamp = pending_->requested.header.stamp;
-  if (tf_buffer_.canTransform(odomFrame(), frame, stamp, ros::Duration(0.0), &tf_error))
+  if (tf_buffer_->canTransform(odomFrame(), frame, stamp, ros::Duration(0.0), &tf_error))
   {
     geometry_msgs::PoseStamped in_odom;
     try
     {
-      tf_buffer_.transform(pending_->requested, in_odom, odomFrame());
+      tf_buffer_->transform(pending_->requested, in_odom, odomFrame());
     }
     catch (const tf2::TransformException& e)
     {
@@ -394,13 +396,14 @@ void PostureController::reconfigureCallback(PostureControllerConfig& config, uin
 
 void PostureController::publishWheels(const WheelSpeeds& wheels, const ros::Time& stamp)
 {
-  diffbot_msgs::WheelVelocities msg;
-  msg.header.stamp = stamp;
-  msg.header.frame_id = "base_link";
+  // A new message each time: a published shared message goes to in-process subscribers as is.
+  auto msg = boost::make_shared<diffbot_msgs::WheelVelocities>();
+  msg->header.stamp = stamp;
+  msg->header.frame_id = "base_link";
   if (std::isfinite(wheels.right) && std::isfinite(wheels.left))
   {
-    msg.right = wheels.right;
-    msg.left = wheels.left;
+    msg->right = wheels.right;
+    msg->left = wheels.left;
   }
   else
   {
@@ -415,7 +418,7 @@ void PostureController::publishState(const diffbot_msgs::ControllerState& state)
   have_state_ = true;
   last_status_ = state.status;
   last_message_ = state.message;
-  state_pub_.publish(state);
+  state_pub_.publish(boost::make_shared<diffbot_msgs::ControllerState>(state));
 }
 
 void PostureController::statusDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
@@ -463,29 +466,8 @@ void PostureController::statusDiagnostics(diagnostic_updater::DiagnosticStatusWr
   status.add("goal", active_ ? describePose(active_->pose) : std::string("none"));
 }
 
-void PostureController::scheduleNextTick(const ros::Time& now)
+void PostureController::timerTick(const ros::Time& now)
 {
-  const int64_t now_ns = static_cast<int64_t>(now.toNSec());
-  const int64_t next_ns = (now_ns / control_period_ns_ + 1) * control_period_ns_;
-  ros::Duration delay;
-  delay.fromNSec(next_ns - now_ns);
-  control_timer_.stop();
-  control_timer_.setPeriod(delay);
-  control_timer_.start();
-}
-
-void PostureController::controlTimerCallback(const ros::TimerEvent& /*event*/)
-{
-  // The tick this call serves: the clock moves in odom periods and a busy machine may run the
-  // timer a clock step late, so the time is floored to the tick grid. Commands and states are
-  // then stamped with the control period they belong to, one period apart.
-  const ros::Time clock = ros::Time::now();
-  ros::Time now;
-  now.fromNSec(clock.toNSec() / static_cast<uint64_t>(control_period_ns_) * static_cast<uint64_t>(control_period_ns_));
-  // Before anything is published: a lockstep simulator waits for this tick's wheel_cmd, so the clock
-  // cannot pass the next tick before the timer is armed for it. The delay is measured from the
-  // clock itself (the timer counts from it), else a late firing would carry over to the next.
-  scheduleNextTick(clock);
   if (params_.lockstep && have_odom_)
   {
     // Lockstep ticks are driven by the odometry stamped at them (odomCallback). The timer only

@@ -1,4 +1,5 @@
-// posture_controller_node: drives the robot to a goal posture with the law of Cerkala et al. (2015).
+// posture_controller_node: drives the robot (or a fleet, ~robots) to a goal posture with the law of
+// Cerkala et al. (2015).
 
 #include <ros/ros.h>
 
@@ -6,17 +7,17 @@
 #include <memory>
 #include <stdexcept>
 
-#include "diffbot_control/posture_controller.h"
+#include "diffbot_control/controller_group.h"
 
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "posture_controller");
   ros::NodeHandle nh;  // the robot's namespace: topics, action and the keys of diffbot.yaml
   ros::NodeHandle private_nh("~");
-  std::unique_ptr<diffbot_control::PostureController> controller;
+  std::unique_ptr<diffbot_control::ControllerGroup> controllers;
   try
   {
-    controller = std::make_unique<diffbot_control::PostureController>(nh, private_nh);
+    controllers = std::make_unique<diffbot_control::ControllerGroup>(nh, private_nh);
   }
   catch (const std::invalid_argument& e)
   {

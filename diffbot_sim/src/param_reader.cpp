@@ -1,5 +1,6 @@
 #include "diffbot_sim/param_reader.h"
 
+#include <ros/names.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include <cmath>
@@ -116,6 +117,39 @@ bool readModelParams(ParamReader& reader, ModelParams& params)
     reader.fail(params.validate());
   }
   return reader.ok();
+}
+
+std::vector<std::string> readFleet(ParamReader& private_reader)
+{
+  double robots = 0.0;
+  std::string prefix;
+  private_reader.readDouble("robots", robots, 0.0);
+  private_reader.readString("robot_prefix", prefix, "robot_");
+  if (!private_reader.ok())
+  {
+    return {};
+  }
+  if (robots < 0.0 || robots > kMaxFleetSize || robots != std::floor(robots))
+  {
+    std::ostringstream text;
+    text << "parameter '" << private_reader.resolveName("robots") << "' = " << robots
+         << " must be a whole number from 0 (one robot in the node's namespace) to " << kMaxFleetSize;
+    private_reader.fail(text.str());
+    return {};
+  }
+  std::string name_error;
+  if (robots > 0.0 && !ros::names::validate(prefix + "0", name_error))
+  {
+    private_reader.fail("parameter '" + private_reader.resolveName("robot_prefix") + "' = '" + prefix +
+                        "' does not make valid namespaces: " + name_error);
+    return {};
+  }
+  std::vector<std::string> names;
+  for (int i = 0; i < static_cast<int>(robots); ++i)
+  {
+    names.push_back(prefix + std::to_string(i));
+  }
+  return names;
 }
 
 }  // namespace diffbot_sim

@@ -31,8 +31,12 @@ constexpr double kTransformTimeout = 1.0;
 constexpr char kDefaultOdomFrame[] = "odom";
 /// Period of repeated warnings about odometry that cannot be used [s, wall clock].
 constexpr double kWarnThrottlePeriod = 5.0;
-/// Queue length of the subscriptions and publications [messages].
+/// Queue length of the subscriptions [messages].
 constexpr uint32_t kQueueSize = 10;
+/// Queue length of the publications, per subscriber link [messages]. In lockstep at full speed a
+/// recorder in another process (scenario runner, rosbag) may fall behind for a while; a short queue
+/// would drop the states it records.
+constexpr uint32_t kOutputQueueSize = 2000;
 /// A stamp within this of k / control_rate is on the tick grid (stamps are whole ns) [ns].
 constexpr int64_t kTickToleranceNs = 1000;
 /// Hardware id of the controller's diagnostics on /diagnostics.
@@ -60,7 +64,7 @@ ControllerParams readControllerParams(const ros::NodeHandle& nh);
  * \brief ROS interface of the posture controller.
  *
  * Subscribes `odom` (nav_msgs/Odometry) and `goal` (geometry_msgs/PoseStamped), serves the action
- * `go_to_pose` (diffbot_msgs/GoToPose), and on a timer at control_rate publishes `wheel_cmd`
+ * `go_to_pose` (diffbot_msgs/GoToPose), and at every control tick (timerTick) publishes `wheel_cmd`
  * (diffbot_msgs/WheelVelocities) and `controller_state` (diffbot_msgs/ControllerState). Goals in
  * another frame are brought into odom through tf2 (once, when they are accepted). A new valid goal,
  * from either path, preempts the current one; an invalid goal is refused and the current one runs
@@ -78,12 +82,24 @@ public:
   using GoalHandle = GoToPoseServer::GoalHandle;
 
   /**
-   * \brief Reads the parameters, then advertises, subscribes and starts the timer.
-   * \param nh node handle on the robot's namespace (topics, action, parameters)
-   * \param private_nh the node's private handle (dynamic_reconfigure)
-   * \throws std::invalid_argument when a parameter is missing, mistyped or invalid (one line)
+   * \brief Advertises and subscribes; the owner calls timerTick(). The parameters are read by the owner
+   *        (readControllerParams) and the TF buffer is filled by the owner's listener, shared by the
+   *        controllers of one process (a fleet has one /tf subscription, not one per robot).
+   * \param nh node handle on the robot's namespace (topics, action)
+   * \param private_nh the controller's private handle (dynamic_reconfigure, diagnostics)
+   * \param params validated parameters (readControllerParams)
+   * \param tf_buffer buffer filled by the owner's tf2_ros::TransformListener
    */
-  PostureController(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+  PostureController(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, const ControllerParams& params,
+                    std::shared_ptr<tf2_ros::Buffer> tf_buffer);
+
+  /**
+   * \brief One control tick from the clock (the owner's timer, shared by the controllers of a
+   *        process): computes and publishes, except in lockstep while the odometry stamped at the
+   *        ticks drives them.
+   * \param now the tick, a multiple of 1 / control_rate [ROS time]
+   */
+  void timerTick(const ros::Time& now);
 
 private:
   /// A goal from the topic or the action, from arrival to its end.
@@ -111,7 +127,6 @@ private:
   void actionGoalCallback(GoalHandle handle);
   void actionCancelCallback(GoalHandle handle);
   void reconfigureCallback(PostureControllerConfig& config, uint32_t level);
-  void controlTimerCallback(const ros::TimerEvent& event);
   /// One control period at the given tick: the outputs (publishControl), then the diagnostics.
   void controlStep(const ros::Time& now);
   /// True when a stamp lies on the control tick grid k / control_rate (within kTickToleranceNs).
@@ -122,8 +137,6 @@ private:
   void publishState(const diffbot_msgs::ControllerState& state);
   /// Diagnostic task: the controller status (ERROR on ODOM_TIMEOUT) and the odometry age.
   void statusDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
-  /// Re-arms the one-shot control timer for the next multiple of the control period after now.
-  void scheduleNextTick(const ros::Time& now);
 
   /// Validates a goal's fields and either refuses it, accepts it, or holds it for tf2.
   void submit(Goal goal);
@@ -146,8 +159,7 @@ private:
   ControllerParams params_;
   PostureLaw law_;
 
-  tf2_ros::Buffer tf_buffer_;
-  tf2_ros::TransformListener tf_listener_;
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
 
   ros::Publisher wheel_pub_;
   ros::Publisher state_pub_;
@@ -165,9 +177,6 @@ private:
   uint8_t last_status_ = 0;          ///< status of the latest controller_state
   std::string last_message_;         ///< message of the latest controller_state
 
-  /// One-shot timer re-armed at every tick for the next multiple of the control period, so the ticks
-  /// fall on the same instants as a lockstep simulator's control ticks (whatever the start time).
-  ros::Timer control_timer_;
   int64_t control_period_ns_ = 0;  ///< 1 / control_rate [ns]
 
   // Latest odometry.

@@ -3,6 +3,7 @@
 #include <ros/node_handle.h>
 
 #include <string>
+#include <vector>
 
 #include "diffbot_sim/model_params.h"
 
@@ -38,6 +39,9 @@ public:
   /// \brief Reads a string; a missing key keeps the given default.
   bool readString(const std::string& key, std::string& value, const std::string& default_value);
 
+  /// \brief The fully resolved name of a key, for messages.
+  std::string resolveName(const std::string& key) const { return nh_.resolveName(key); }
+
   /// \brief Records an error found outside the reader (for example a library's validation).
   void fail(const std::string& message);
 
@@ -61,5 +65,17 @@ private:
  * \return reader.ok() after the reads and ModelParams::validate()
  */
 bool readModelParams(ParamReader& reader, ModelParams& params);
+
+/// Largest fleet a node accepts (~robots), a guard against typos [robots].
+constexpr int kMaxFleetSize = 10000;
+
+/**
+ * \brief Reads the fleet keys of a node's private namespace: `robots` (a whole number; 0, the
+ *        default, means one robot in the node's own namespace) and `robot_prefix` (default "robot_").
+ * \param private_reader reader on the node's private namespace; failures are recorded in it
+ * \return the namespaces of the fleet's robots, relative to the node's namespace:
+ *         prefix0 .. prefix(N-1); empty for one robot or on error
+ */
+std::vector<std::string> readFleet(ParamReader& private_reader);
 
 }  // namespace diffbot_sim

@@ -1,92 +1,86 @@
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
-#include <diagnostic_updater/publisher.h>
-#include <diffbot_msgs/SetPose.h>
-#include <diffbot_msgs/WheelVelocities.h>
-#include <geometry_msgs/Twist.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
-#include <std_srvs/Empty.h>
-#include <tf2_ros/transform_broadcaster.h>
 
+#include <atomic>
 #include <memory>
 #include <string>
+#include <vector>
 
-#include "diffbot_sim/simulator.h"
+#include "diffbot_sim/sim_robot.h"
 
 namespace diffbot_sim
 {
 
 /**
- * \brief ROS interface of the simulator: reads the YAML parameters, takes wheel_cmd and cmd_vel,
- *        serves reset and set_pose, and publishes odom, TF odom->base_link, joint_states and /clock
+ * \brief ROS interface of the simulator: reads the YAML parameters, simulates one robot or a fleet,
+ *        and publishes /clock, each robot's odom and joint_states and all robots' TF in one message
  *        once per odom period, paced at realtime_factor against the wall clock.
  *
+ * One robot (~robots 0, the default) lives in the node handle's namespace with the frames
+ * ~odom_frame and ~base_frame. A fleet (~robots N >= 1) has robot i in the namespace
+ * `<ns>/<~robot_prefix><i>` with the frames `<prefix><i>/odom` and `<prefix><i>/base_link`; every
+ * robot has its own topics and services, all share the physical and timing keys of the node's
+ * namespace and one simulated clock.
+ *
  * The node is the clock: it stamps everything with its own simulated time and publishes /clock.
- * In lockstep it stops at every control period until a wheel_cmd stamped with that period's time
- * has arrived (or lockstep_timeout passes), so a closed-loop run is the same at any speed.
- * With ~publish_clock false it is a follower: it does not publish /clock but steps whenever the
- * /clock of another simulator (the leader) has advanced by a period, so several robots in
- * several processes share one time.
+ * In lockstep it stops at every control period until every commanded robot's wheel_cmd stamped
+ * with that period's time has arrived (or lockstep_timeout passes), so a closed-loop run is the
+ * same at any speed. With ~publish_clock false it is a follower: it does not publish /clock but
+ * steps whenever the /clock of another simulator (the leader) has advanced by a period.
+ *
+ * The callbacks run on the node's own callback queue, served by run(), so the same class works in
+ * a process (main calls run) and as a nodelet (a thread of its own calls run).
  */
 class SimNode
 {
 public:
   /**
-   * \param nh node handle in the robot's namespace (topics and the shared YAML keys)
-   * \param private_nh private node handle (~odom_frame, ~base_frame, ~publish_clock)
+   * \param nh node handle in the robot's (or fleet's) namespace: topics and the shared YAML keys
+   * \param private_nh private node handle (~odom_frame, ~base_frame, ~publish_clock, ~robots,
+   *        ~robot_prefix)
    */
-  SimNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+  SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
 
   /// \brief True when the parameters were valid and the node is ready to run.
-  bool configured() const { return simulator_ != nullptr; }
+  bool configured() const { return !robots_.empty(); }
 
   /// \brief The configuration error, one line naming the key and value (empty when configured).
   const std::string& error() const { return error_; }
 
-  /// \brief Runs the simulation loop until shutdown. \return process exit code
+  /// \brief Runs the simulation loop until shutdown or stop(). \return process exit code
   int run();
 
+  /// \brief Makes run() return soon; safe from any thread.
+  void stop() { stop_ = true; }
+
 private:
-  void wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event);
-  void twistCommandCallback(const ros::MessageEvent<const geometry_msgs::Twist>& event);
-  void reportCommandResult(CommandResult result, const char* topic, double first, double second,
-                           const std::string& publisher);
-  bool resetService(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
-  bool setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response);
+  bool running() const { return ros::ok() && !stop_; }
   void publish();
-  void logWatchdogTransitions();
-  void waitForLockstepCommand(ros::CallbackQueue& queue);
-  /// One period: physics, watchdog log, publication, diagnostics.
+  void waitForLockstepCommands();
+  /// One period: physics and watchdog of every robot, publication, diagnostics.
   void simulatePeriod();
   /// Follower mode (~publish_clock false): advances whenever another node's /clock has moved on.
-  int runFollower(ros::CallbackQueue& queue);
-  /// Simulated time as a ROS stamp: the follower's offset plus the simulator's own time.
-  ros::Time simStamp() const { return ros::Time(time_offset_ + simulator_->time()); }
-  void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+  int runFollower();
+  /// Simulated time as a ROS stamp: the follower's offset plus the simulators' own time.
+  ros::Time simStamp() const;
+  const SimSettings& settings() const { return robots_.front()->simulator().settings(); }
 
+  ros::CallbackQueue queue_;  ///< serves every subscription and service of the node
   ros::NodeHandle nh_;
-  std::unique_ptr<Simulator> simulator_;
+  ros::NodeHandle private_nh_;
   std::string error_;
-  std::string odom_frame_;
-  std::string base_frame_;
+  std::vector<std::unique_ptr<SimRobot>> robots_;
 
-  ros::Subscriber wheel_cmd_sub_;
-  ros::Subscriber cmd_vel_sub_;
-  ros::ServiceServer reset_srv_;
-  ros::ServiceServer set_pose_srv_;
-  ros::Publisher odom_pub_;
-  ros::Publisher joint_state_pub_;
   ros::Publisher clock_pub_;
-  tf2_ros::TransformBroadcaster tf_broadcaster_;
-  bool watchdog_was_active_ = true;
-  bool publish_clock_ = true;  // false: follow another simulator's /clock (several robots)
-  double time_offset_ = 0.0;   // sim time of the follower's start on the leader's clock [s]
-  ros::Time last_command_stamp_;  // header stamp of the last accepted wheel_cmd [sim time]
+  ros::Publisher tf_pub_;
+  bool publish_clock_ = true;  ///< false: follow another simulator's /clock (several processes)
+  double time_offset_ = 0.0;   ///< sim time of the follower's start on the leader's clock [s]
+  std::atomic<bool> stop_{ false };
 
   diagnostic_updater::Updater diagnostics_;
-  double expected_odom_rate_ = 0.0;  // [Hz], referenced by odom_frequency_
-  std::unique_ptr<diagnostic_updater::HeaderlessTopicDiagnostic> odom_frequency_;
 };
 
 }  // namespace diffbot_sim

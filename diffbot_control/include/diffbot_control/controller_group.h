@@ -1,0 +1,54 @@
+#pragma once
+
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "diffbot_control/posture_controller.h"
+
+namespace diffbot_control
+{
+
+/**
+ * \brief The posture controllers of one node or nodelet, sharing one TF listener.
+ *
+ * With `~robots` 0 (the default) one controller drives the robot of the node's namespace, its
+ * dynamic_reconfigure server on the private namespace. With `~robots` N >= 1 (and `~robot_prefix`,
+ * default "robot_") controller i drives the robot in `<ns>/<prefix><i>` (the namespaces of a
+ * diffbot_sim fleet) with its reconfigure server in `~<prefix><i>`. The keys of diffbot.yaml are read
+ * once, from the node's namespace, and shared by every controller.
+ *
+ * One timer serves every controller: it fires at each multiple of 1 / control_rate of ROS time, so
+ * the ticks fall on the instants of a lockstep simulator's control ticks whatever the start time,
+ * and a hundred controllers do not load roscpp's timer manager with a hundred re-armed timers.
+ */
+class ControllerGroup
+{
+public:
+  /**
+   * \param nh node handle on the robot's (or fleet's) namespace
+   * \param private_nh the node's private handle
+   * \throws std::invalid_argument with one line naming the first missing, mistyped or invalid key
+   */
+  ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+
+  /// \brief Number of controllers (robots) [-].
+  std::size_t size() const { return controllers_.size(); }
+
+private:
+  void timerCallback(const ros::TimerEvent& event);
+  /// Re-arms the one-shot timer for the next multiple of the control period after `clock`.
+  void scheduleNextTick(const ros::Time& clock);
+
+  int64_t period_ns_ = 0;  ///< 1 / control_rate [ns]
+  ros::Timer timer_;
+  std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::vector<std::unique_ptr<PostureController>> controllers_;
+};
+
+}  // namespace diffbot_control

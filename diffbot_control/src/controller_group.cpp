@@ -1,0 +1,75 @@
+#include "diffbot_control/controller_group.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "diffbot_sim/param_reader.h"
+
+namespace diffbot_control
+{
+
+ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+{
+  diffbot_sim::ParamReader private_reader(private_nh);
+  const std::vector<std::string> fleet = diffbot_sim::readFleet(private_reader);
+  if (!private_reader.ok())
+  {
+    throw std::invalid_argument(private_reader.error());
+  }
+  const ControllerParams params = readControllerParams(nh);
+  tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
+  // "/tf" through the node handle, so a launch file's remap of /tf applies (in a nodelet too).
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+  if (fleet.empty())
+  {
+    controllers_.push_back(std::make_unique<PostureController>(nh, private_nh, params, tf_buffer_));
+  }
+  for (const std::string& robot : fleet)
+  {
+    controllers_.push_back(std::make_unique<PostureController>(ros::NodeHandle(nh, robot),
+                                                               ros::NodeHandle(private_nh, robot), params, tf_buffer_));
+  }
+  if (!fleet.empty())
+  {
+    ROS_INFO("posture controllers for %zu robots, %s to %s", fleet.size(), nh.resolveName(fleet.front()).c_str(),
+             nh.resolveName(fleet.back()).c_str());
+  }
+  period_ns_ = std::max<int64_t>(1, std::llround(1.0e9 / params.control_rate));
+  timer_ = ros::NodeHandle(nh).createTimer(ros::Duration(1.0 / params.control_rate), &ControllerGroup::timerCallback,
+                                           this, true /* oneshot */, false /* autostart */);
+  scheduleNextTick(ros::Time::now());
+}
+
+void ControllerGroup::scheduleNextTick(const ros::Time& clock)
+{
+  const int64_t now_ns = static_cast<int64_t>(clock.toNSec());
+  const int64_t next_ns = (now_ns / period_ns_ + 1) * period_ns_;
+  ros::Duration delay;
+  delay.fromNSec(next_ns - now_ns);
+  timer_.stop();
+  timer_.setPeriod(delay);
+  timer_.start();
+}
+
+void ControllerGroup::timerCallback(const ros::TimerEvent& /*event*/)
+{
+  // The tick this call serves: the clock moves in odom periods and a busy machine may run the
+  // timer a clock step late, so the time is floored to the tick grid. Commands and states are
+  // then stamped with the control period they belong to, one period apart.
+  const ros::Time clock = ros::Time::now();
+  ros::Time tick;
+  tick.fromNSec(clock.toNSec() / static_cast<uint64_t>(period_ns_) * static_cast<uint64_t>(period_ns_));
+  // Before anything is published: a lockstep simulator waits for this tick's wheel_cmd, so the clock
+  // cannot pass the next tick before the timer is armed for it. The delay is measured from the
+  // clock itself (the timer counts from it), else a late firing would carry over to the next.
+  // When the clock jumps back, roscpp fires the one-shot timer again on the new timeline.
+  scheduleNextTick(clock);
+  for (auto& controller : controllers_)
+  {
+    controller->timerTick(tick);
+  }
+}
+
+}  // namespace diffbot_control

@@ -1,0 +1,99 @@
+#pragma once
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
+#include <diffbot_msgs/SetPose.h>
+#include <diffbot_msgs/WheelVelocities.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <ros/ros.h>
+#include <std_srvs/Empty.h>
+
+#include <memory>
+#include <string>
+
+#include "diffbot_sim/simulator.h"
+
+namespace diffbot_sim
+{
+
+/// \brief Frame names and log/diagnostic label of one simulated robot.
+struct RobotNames
+{
+  std::string odom_frame = "odom";      ///< frame of odom and the TF parent
+  std::string base_frame = "base_link"; ///< child frame of odom and TF
+  std::string label;                    ///< prefix of log lines and diagnostic names ("" for a lone robot)
+};
+
+/**
+ * \brief The ROS interface of one robot inside a simulator node: its Simulator, the subscriptions
+ *        wheel_cmd and cmd_vel, the services reset and set_pose, and the publications odom and
+ *        joint_states, all relative to the robot's node handle (its namespace).
+ *
+ * The owning SimNode drives it: advancePeriod(), then publish() with the shared stamp. Messages are
+ * published as shared pointers, so subscribers in the same process (nodelets) get them without a copy.
+ */
+class SimRobot
+{
+public:
+  /**
+   * \param nh node handle in the robot's namespace; its callback queue serves the callbacks
+   * \param params physical parameters (validated)
+   * \param settings timing settings (validated)
+   * \param names frames and label
+   * \param diagnostics the node's updater; the robot adds its odom rate and command tasks
+   */
+  SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSettings& settings, RobotNames names,
+           diagnostic_updater::Updater& diagnostics);
+
+  /// \brief One publication period of physics and watchdog; logs watchdog transitions.
+  void advancePeriod();
+
+  /**
+   * \brief Publishes odom and joint_states stamped `stamp` and fills the robot's TF odom->base_link.
+   * \param stamp the simulated time of the current state [ROS time]
+   * \param[out] tf the transform to broadcast (the node sends every robot's in one message)
+   */
+  void publish(const ros::Time& stamp, geometry_msgs::TransformStamped& tf);
+
+  /**
+   * \brief Lockstep: true when the robot need not be waited for at `tick`: a wheel_cmd stamped at
+   *        or after it has arrived, no wheel_cmd has arrived yet, or nobody publishes wheel_cmd.
+   */
+  bool commandedFor(const ros::Time& tick) const;
+
+  /// \brief The robot's simulator (time, model state).
+  const Simulator& simulator() const { return simulator_; }
+
+  /// \brief Fully resolved name of the wheel_cmd topic, for messages.
+  std::string wheelCommandTopic() const { return wheel_cmd_sub_.getTopic(); }
+
+private:
+  void wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event);
+  void twistCommandCallback(const ros::MessageEvent<const geometry_msgs::Twist>& event);
+  void reportCommandResult(CommandResult result, const char* topic, double first, double second,
+                           const std::string& publisher);
+  bool resetService(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
+  bool setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response);
+  void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  ros::NodeHandle nh_;
+  Simulator simulator_;
+  RobotNames names_;
+  std::string log_prefix_;  ///< "diffbot_sim: " or "diffbot_sim <label>: "
+
+  ros::Subscriber wheel_cmd_sub_;
+  ros::Subscriber cmd_vel_sub_;
+  ros::ServiceServer reset_srv_;
+  ros::ServiceServer set_pose_srv_;
+  ros::Publisher odom_pub_;
+  ros::Publisher joint_state_pub_;
+
+  bool watchdog_was_active_ = true;
+  ros::Time last_command_stamp_;  ///< header stamp of the last accepted wheel_cmd [sim time]
+
+  double expected_odom_rate_ = 0.0;  ///< [Hz], referenced by odom_frequency_
+  std::unique_ptr<diagnostic_updater::HeaderlessTopicDiagnostic> odom_frequency_;
+};
+
+}  // namespace diffbot_sim

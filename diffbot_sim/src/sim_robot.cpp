@@ -1,0 +1,197 @@
+#include "diffbot_sim/sim_robot.h"
+
+#include <nav_msgs/Odometry.h>
+#include <sensor_msgs/JointState.h>
+
+#include <boost/make_shared.hpp>
+#include <cmath>
+#include <utility>
+
+namespace diffbot_sim
+{
+namespace
+{
+constexpr uint32_t kCommandQueue = 10;    ///< subscriber queue of wheel_cmd / cmd_vel [messages]
+/// Publisher queues per subscriber link [messages]: in lockstep at full speed a recorder in another
+/// process may fall behind for a while, and a short queue would drop what it records.
+constexpr uint32_t kOutputQueue = 2000;
+constexpr double kWarnPeriod = 2.0;       ///< throttle period of repeated warnings [s]
+constexpr double kPoseCovariance = 1e-9;  ///< diagonal covariance of the exact pose [m^2, rad^2]
+constexpr double kTwistCovariance = 1e-9; ///< diagonal covariance of the exact twist [(m/s)^2, (rad/s)^2]
+constexpr double kRateTolerance = 0.1;    ///< accepted relative deviation of the odom rate (diagnostics) [-]
+constexpr int kCovarianceSide = 6;        ///< the 6x6 covariance matrices of nav_msgs/Odometry [-]
+const char* const kLeftJoint = "left_wheel_joint";
+const char* const kRightJoint = "right_wheel_joint";
+}  // namespace
+
+SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSettings& settings, RobotNames names,
+                   diagnostic_updater::Updater& diagnostics)
+  : nh_(std::move(nh))
+  , simulator_(params, settings)
+  , names_(std::move(names))
+  , log_prefix_(names_.label.empty() ? "diffbot_sim: " : "diffbot_sim " + names_.label + ": ")
+{
+  wheel_cmd_sub_ = nh_.subscribe("wheel_cmd", kCommandQueue, &SimRobot::wheelCommandCallback, this,
+                                 ros::TransportHints().tcpNoDelay());
+  cmd_vel_sub_ = nh_.subscribe("cmd_vel", kCommandQueue, &SimRobot::twistCommandCallback, this,
+                               ros::TransportHints().tcpNoDelay());
+  reset_srv_ = nh_.advertiseService("reset", &SimRobot::resetService, this);
+  set_pose_srv_ = nh_.advertiseService("set_pose", &SimRobot::setPoseService, this);
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", kOutputQueue);
+  joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", kOutputQueue);
+
+  const std::string diagnostic_prefix = names_.label.empty() ? "" : names_.label + " ";
+  expected_odom_rate_ = settings.odom_rate;
+  odom_frequency_ = std::make_unique<diagnostic_updater::HeaderlessTopicDiagnostic>(
+      diagnostic_prefix + "odom", diagnostics,
+      diagnostic_updater::FrequencyStatusParam(&expected_odom_rate_, &expected_odom_rate_, kRateTolerance));
+  diagnostics.add(diagnostic_prefix + "wheel command", this, &SimRobot::commandDiagnostics);
+}
+
+void SimRobot::wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event)
+{
+  const auto& msg = event.getMessage();
+  const CommandResult result = simulator_.commandWheels({ msg->right, msg->left }, event.getPublisherName());
+  if (result == CommandResult::kAccepted)
+  {
+    last_command_stamp_ = msg->header.stamp;
+  }
+  reportCommandResult(result, "wheel_cmd", msg->right, msg->left, event.getPublisherName());
+}
+
+void SimRobot::twistCommandCallback(const ros::MessageEvent<const geometry_msgs::Twist>& event)
+{
+  const auto& msg = event.getMessage();
+  reportCommandResult(simulator_.commandBody({ msg->linear.x, msg->angular.z }, event.getPublisherName()),
+                      "cmd_vel", msg->linear.x, msg->angular.z, event.getPublisherName());
+}
+
+void SimRobot::reportCommandResult(CommandResult result, const char* topic, double first, double second,
+                                   const std::string& publisher)
+{
+  switch (result)
+  {
+    case CommandResult::kAccepted:
+      break;
+    case CommandResult::kNonFinite:
+      ROS_WARN_THROTTLE(kWarnPeriod, "%srefused %s with a non-finite value (%g, %g) from %s; "
+                        "keeping the last valid command", log_prefix_.c_str(), topic, first, second, publisher.c_str());
+      break;
+    case CommandResult::kConflict:
+      ROS_ERROR_THROTTLE(kWarnPeriod, "%swheel_cmd/cmd_vel come from more than one node (%s); braking "
+                         "and refusing every command until only one node commands",
+                         log_prefix_.c_str(), simulator_.recentSources().c_str());
+      break;
+  }
+}
+
+bool SimRobot::resetService(std_srvs::Empty::Request& /*request*/, std_srvs::Empty::Response& /*response*/)
+{
+  simulator_.reset();
+  ROS_INFO("%sreset to the origin at rest", log_prefix_.c_str());
+  return true;
+}
+
+bool SimRobot::setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response)
+{
+  response.success = simulator_.setPose(request.x, request.y, request.yaw);
+  if (!response.success)
+  {
+    response.message = "refused: x, y and yaw must be finite";
+    ROS_WARN("%sset_pose refused non-finite pose (x=%g, y=%g, yaw=%g)", log_prefix_.c_str(), request.x, request.y,
+             request.yaw);
+    return true;
+  }
+  ROS_INFO("%sset_pose x=%.4f m, y=%.4f m, yaw=%.4f rad", log_prefix_.c_str(), request.x, request.y, request.yaw);
+  return true;
+}
+
+void SimRobot::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  if (simulator_.conflict())
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "several nodes publish wheel_cmd: braking");
+  }
+  else if (simulator_.watchdogActive())
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no recent command: references zero (watchdog)");
+  }
+  else
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "commanded");
+  }
+  status.add("command age [s]", simulator_.commandAge());
+  status.add("command_timeout [s]", simulator_.settings().command_timeout);
+  status.add("sources", simulator_.recentSources());
+  const WheelSpeeds ref = simulator_.model().wheelReferences();
+  status.add("reference right [rad/s]", ref.right);
+  status.add("reference left [rad/s]", ref.left);
+}
+
+void SimRobot::advancePeriod()
+{
+  simulator_.advancePeriod();
+  const bool active = simulator_.watchdogActive();
+  if (active && !watchdog_was_active_)
+  {
+    ROS_WARN("%sno wheel command for %.3f s (command_timeout): wheel references set to zero", log_prefix_.c_str(),
+             simulator_.settings().command_timeout);
+  }
+  watchdog_was_active_ = active;
+}
+
+bool SimRobot::commandedFor(const ros::Time& tick) const
+{
+  // Until the first command, a commander is still starting (a controller commands only once it has
+  // odometry): waiting for it then would stall the start by lockstep_timeout.
+  return last_command_stamp_ >= tick || last_command_stamp_.isZero() || wheel_cmd_sub_.getNumPublishers() == 0;
+}
+
+void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped& tf)
+{
+  const ModelState& s = simulator_.model().state();
+  tf.header.stamp = stamp;
+  tf.header.frame_id = names_.odom_frame;
+  tf.child_frame_id = names_.base_frame;
+  tf.transform.translation.x = s.x;
+  tf.transform.translation.y = s.y;
+  tf.transform.translation.z = 0.0;
+  tf.transform.rotation.x = 0.0;
+  tf.transform.rotation.y = 0.0;
+  tf.transform.rotation.z = std::sin(s.phi / 2.0);
+  tf.transform.rotation.w = std::cos(s.phi / 2.0);
+
+  // A new message each time: a published shared message is handed to in-process subscribers as is.
+  auto odom = boost::make_shared<nav_msgs::Odometry>();
+  odom->header = tf.header;
+  odom->child_frame_id = names_.base_frame;
+  odom->pose.pose.position.x = s.x;
+  odom->pose.pose.position.y = s.y;
+  odom->pose.pose.orientation = tf.transform.rotation;
+  odom->twist.twist.linear.x = s.v;
+  odom->twist.twist.angular.z = s.omega;
+  for (int i = 0; i < kCovarianceSide; ++i)
+  {
+    odom->pose.covariance[i * (kCovarianceSide + 1)] = kPoseCovariance;
+    odom->twist.covariance[i * (kCovarianceSide + 1)] = kTwistCovariance;
+  }
+  odom_pub_.publish(odom);
+
+  odom_frequency_->tick();
+  if (joint_state_pub_.getNumSubscribers() == 0)
+  {
+    return;  // nobody listens (a fleet without robot_state_publisher): spare the allocations
+  }
+  const WheelSpeeds speeds = simulator_.model().wheelSpeeds();
+  const WheelSpeeds forces = simulator_.model().tractionForces();
+  const double r = simulator_.model().params().wheel_radius;
+  auto joints = boost::make_shared<sensor_msgs::JointState>();
+  joints->header.stamp = stamp;
+  joints->name = { kLeftJoint, kRightJoint };
+  joints->position = { s.theta_l, s.theta_r };
+  joints->velocity = { speeds.left, speeds.right };
+  joints->effort = { r * forces.left, r * forces.right };  // tau = r F [N m]
+  joint_state_pub_.publish(joints);
+}
+
+}  // namespace diffbot_sim
