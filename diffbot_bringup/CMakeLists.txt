@@ -143,6 +143,14 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(reliability_faults_test ${catkin_EXPORTED_TARGETS})
   # ==== end section: reliability tests ==================================================
 
+  # ==== section: fleet tests (owner: fleet) =============================================
+  # fleet.launch with nodelets in lockstep, and as two paced processes.
+  add_rostest_gtest(fleet_test test/fleet.test test/fleet_test.cpp)
+  target_link_libraries(fleet_test ${catkin_LIBRARIES})
+  add_dependencies(fleet_test ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/fleet_process.test DEPENDENCIES fleet_test)
+  # ==== end section: fleet tests =========================================================
+
   # ==== section: description tests (owner: visual) ======================================
   # URDF <-> config/diffbot.yaml consistency (offline gtest; DIFFBOT_URDF / DIFFBOT_YAML override)
   find_package(urdf REQUIRED)

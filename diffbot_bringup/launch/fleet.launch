@@ -18,6 +18,7 @@
   <arg name="scenario" default="$(find diffbot_bringup)/config/four_points.yaml" doc="goals of fleet_goals"/>
   <arg name="results_file" default="" doc="fleet_goals writes one CSV row per robot here (empty: none)"/>
   <arg name="timeout" default="120.0" doc="wall-clock limit of fleet_goals [s]"/>
+  <arg name="required" default="true" doc="end the launch when fleet_goals ends (rostests set false)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -48,7 +49,7 @@
     </node>
 
     <node if="$(arg goals)" pkg="diffbot_bringup" type="fleet_goals.py" name="fleet_goals" output="screen"
-          required="true">
+          required="$(arg required)">
       <param name="robots" value="$(arg robots)"/>
       <param name="scenario" value="$(arg scenario)"/>
       <param name="results_file" value="$(arg results_file)"/>
