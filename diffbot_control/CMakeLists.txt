@@ -97,4 +97,11 @@ if(CATKIN_ENABLE_TESTING)
     POSTURE_CONTROLLER_EXECUTABLE="$<TARGET_FILE:posture_controller_node>"
   )
   add_dependencies(test_posture_controller_node posture_controller_node ${catkin_EXPORTED_TARGETS})
+
+  # The node in lockstep against a fake lockstep simulator whose clock jumps back by 100 s.
+  add_rostest_gtest(test_posture_controller_lockstep test/posture_controller_lockstep.test
+    test/test_posture_controller_lockstep.cpp
+  )
+  target_link_libraries(test_posture_controller_lockstep ${catkin_LIBRARIES})
+  add_dependencies(test_posture_controller_lockstep posture_controller_node ${catkin_EXPORTED_TARGETS})
 endif()
