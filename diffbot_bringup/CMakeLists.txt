@@ -143,6 +143,16 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(reliability_faults_test ${catkin_EXPORTED_TARGETS})
   # ==== end section: reliability tests ==================================================
 
+  # ==== section: clock tests (owner: clock) =============================================
+  # The test is the clock and a follower simulator (publish_clock false) follows it: nothing is
+  # published before the first /clock and both nodes start within one period of it (with the
+  # controller); the clock jumps back by 100 s and odometry and TF resume on the new timeline.
+  add_rostest_gtest(reliability_clock_test test/reliability_clock_start.test test/reliability_clock_test.cpp)
+  target_link_libraries(reliability_clock_test ${catkin_LIBRARIES})
+  add_dependencies(reliability_clock_test ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/reliability_clock_jump.test DEPENDENCIES reliability_clock_test)
+  # ==== end section: clock tests ========================================================
+
   # ==== section: description tests (owner: visual) ======================================
   # URDF <-> config/diffbot.yaml consistency (offline gtest; DIFFBOT_URDF / DIFFBOT_YAML override)
   find_package(urdf REQUIRED)
