@@ -21,6 +21,8 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>visualization_msgs</depend>
   <build_depend>yaml-cpp</build_depend>
+  <exec_depend>nodelet</exec_depend>
+  <exec_depend>rospy</exec_depend>
   <exec_depend>yaml-cpp</exec_depend>
   <exec_depend>diffbot_control</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>

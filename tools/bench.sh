@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Benchmarks, printed as one table and written to results/bench.csv (name,value,unit):
 #   model step and simulated second (Google Benchmark, one core), roscpp ping-pong round trip,
-#   real-time factor of the simulator alone and with the controller in its own process (paced
-#   and lockstep), peak memory of each node, and the four-point experiment end to end.
+#   real-time factor of the simulator alone and with the controller in its own process or as
+#   nodelets in one manager (paced and lockstep), peak memory of each node, fleets of 1, 10 and 100
+#   robots (RTF, wall time per simulated second, CPU), a fleet of 100 sent to goals, and the
+#   four-point experiment end to end.
 #   tools/bench.sh            full run (a few minutes)
 #   tools/bench.sh --smoke    short windows: checks that every benchmark runs and the table is complete
 set -uo pipefail
@@ -64,6 +66,7 @@ rtf_of() {  # ns, extra roslaunch args...
   roslaunch -p "$port" diffbot_bringup "$@" ns:="$ns" >"$out/bench_$ns.log" 2>&1 & local l=$!; pids+=($l)
   local r; r=$(rosrun diffbot_sim rtf_meter "$window" 2 2>&1) || { kill -INT $l; fail "rtf_meter ($ns): $r"; }
   echo "$(peak_kb "$ns" diffbot_sim_node) $(peak_kb "$ns" posture_controller_node)" >"$out/bench_peak_$ns"
+  peak_kb "$ns" "nodelet manager" >"$out/bench_peak_${ns}_manager"
   kill -INT $l 2>/dev/null; wait $l 2>/dev/null
   rosparam delete /use_sim_time >/dev/null 2>&1
   echo "$r" | sed -E 's/.*RTF ([0-9.]+).*/\1/'
@@ -80,8 +83,68 @@ read -r peak_sim peak_ctl <"$out/bench_peak_b_lock"
 row "RTF sim + controller (processes) lockstep without rsp/path" "$(rtf_of b_lean diffbot.launch lockstep:=true realtime_factor:=0 visualisation:=false)" x
 row "peak memory diffbot_sim_node (VmHWM)" "$peak_sim" kB
 row "peak memory posture_controller_node (VmHWM)" "$peak_ctl" kB
+row "RTF sim + controller (nodelets) paced at factor 0" "$(rtf_of b_npaced diffbot.launch nodelet:=true realtime_factor:=0 visualisation:=false)" x
+row "RTF sim + controller (nodelets) lockstep" "$(rtf_of b_nlock diffbot.launch nodelet:=true lockstep:=true realtime_factor:=0 visualisation:=false)" x
+row "peak memory nodelet manager with sim + controller (VmHWM)" "$(cat "$out/bench_peak_b_nlock_manager")" kB
 
-# 4. The four-point experiment end to end (start-up included), lockstep at full speed.
+# 4. Fleets: N robots in one simulator and one controller group (fleet.launch), no goals: the
+#    steady cost. RTF, wall time per simulated second and CPU (all processes of the fleet, in % of
+#    one core) over the same window.
+cpu_ticks() {  # namespace -> utime + stime of its processes [clock ticks]
+  local total=0 pid
+  for pid in $(pgrep -f "__log:=[^ ]*/$1-"); do
+    total=$((total + $(awk '{print $14 + $15}' "/proc/$pid/stat" 2>/dev/null || echo 0)))
+  done
+  echo $total
+}
+fleet_of() {  # label, robots, extra roslaunch args... -> rows
+  local label=$1 n=$2; shift 2
+  local ns="b_fleet_${label// /_}_$n"; ns=${ns//[^A-Za-z0-9_]/_}
+  roslaunch -p "$port" diffbot_bringup fleet.launch ns:="$ns" robots:="$n" goals:=false "$@" \
+    >"$out/bench_$ns.log" 2>&1 & local l=$!; pids+=($l)
+  local last="/$ns/robot_$((n - 1))/controller_state" ok=0
+  for _ in $(seq 600); do
+    rostopic info "$last" 2>/dev/null | grep -q " \* /" && { ok=1; break; }
+    sleep 0.1
+  done
+  [ $ok = 1 ] || { kill -INT $l; fail "fleet $label N=$n: $last never appeared"; }
+  local hz; hz=$(getconf CLK_TCK)
+  local c0 t0 c1 t1 r
+  c0=$(cpu_ticks "$ns"); t0=$(date +%s%N)
+  r=$(rosrun diffbot_sim rtf_meter "$window" 1 2>&1) || { kill -INT $l; fail "rtf_meter (fleet $label N=$n): $r"; }
+  c1=$(cpu_ticks "$ns"); t1=$(date +%s%N)
+  local kb=0 pid
+  for pid in $(pgrep -f "__log:=[^ ]*/$ns-"); do
+    kb=$((kb + $(awk '/VmHWM/ {print $2}' "/proc/$pid/status" 2>/dev/null || echo 0)))
+  done
+  kill -INT $l 2>/dev/null; wait $l 2>/dev/null
+  rosparam delete /use_sim_time >/dev/null 2>&1
+  local sim wall
+  sim=$(echo "$r" | sed -E 's/.*sim ([0-9.]+) s in.*/\1/'); wall=$(echo "$r" | sed -E 's/.* in ([0-9.]+) s wall.*/\1/')
+  row "fleet $label N=$n: RTF" "$(echo "$r" | sed -E 's/.*RTF ([0-9.]+).*/\1/')" x
+  row "fleet $label N=$n: wall time per simulated second" "$(/usr/bin/python3 -c "print(f'{1000 * $wall / $sim:.3g}')")" ms
+  # CPU over the whole interval between the two readings (rtf_meter's start-up and warm-up included)
+  row "fleet $label N=$n: CPU of all its processes" "$(/usr/bin/python3 -c "print(f'{100 * ($c1 - $c0) / $hz / (($t1 - $t0) / 1e9):.3g}')")" "% of a core"
+  row "fleet $label N=$n: peak memory of all its processes (VmHWM)" "$kb" kB
+}
+for n in 1 10 100; do
+  fleet_of "nodelets factor 1" "$n" nodelet:=true realtime_factor:=1
+  fleet_of "nodelets lockstep" "$n" nodelet:=true lockstep:=true realtime_factor:=0
+done
+fleet_of "processes factor 1" 100 nodelet:=false realtime_factor:=1
+fleet_of "processes lockstep" 100 nodelet:=false lockstep:=true realtime_factor:=0
+
+# 5. A fleet of 100 sent to its goals (A-D, robot i gets goal i mod 4) in lockstep, end to end.
+start=$(date +%s%N)
+roslaunch -p "$port" diffbot_bringup fleet.launch ns:=b_fleet_goals robots:=100 lockstep:=true realtime_factor:=0 \
+  results_file:="$out/bench_fleet_goals.csv" >"$out/bench_fleet_goals.log" 2>&1 || fail "fleet.launch with goals"
+end=$(date +%s%N)
+rosparam delete /use_sim_time >/dev/null 2>&1
+[ -s "$out/bench_fleet_goals.csv" ] || fail "fleet goals: no results file"
+row "fleet of 100 (nodelets, lockstep) to 100 goals: goals reached" "$(awk -F, 'NR > 1 && $6 == 1' "$out/bench_fleet_goals.csv" | wc -l)" "of 100"
+row "fleet of 100 (nodelets, lockstep) to 100 goals: roslaunch to exit" "$(( (end - start) / 1000000 ))" ms
+
+# 6. The four-point experiment end to end (start-up included), lockstep at full speed.
 start=$(date +%s%N)
 roslaunch -p "$port" diffbot_bringup four_points.launch ns:=b_four results_dir:="$out/bench_four_points" \
   >"$out/bench_four_points.log" 2>&1 || fail "four_points.launch"
@@ -99,4 +162,4 @@ print(f"{(t[-1] - t[0]) * 1000:.0f}" if len(t) > 1 else "nan")')
 row "four-point experiment: first goal to last result" "$goals_ms" ms
 rows=$(($(wc -l <"$csv") - 1))
 echo "bench: $rows rows"
-[ "$rows" -ge 15 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
+[ "$rows" -ge 52 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
