@@ -15,8 +15,9 @@ export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
 out="${BENCH_RESULTS:-$root/results}"
 smoke=0; [ "${1:-}" = "--smoke" ] && smoke=1
-window=5; pings=5000; min_time=0.5
-if [ $smoke = 1 ]; then window=1; pings=500; min_time=0.05; fi
+window=5; pings=5000; min_time=0.5; fleets="1 10 100"; big=100
+# The smoke run has every row of the table, with small fleets so it stays short.
+if [ $smoke = 1 ]; then window=1; pings=500; min_time=0.05; fleets="1 2 3"; big=3; fi
 mkdir -p "$out"
 set +u; source "$ws/devel/setup.bash"; set -u
 csv="$out/bench.csv"
@@ -127,22 +128,22 @@ fleet_of() {  # label, robots, extra roslaunch args... -> rows
   row "fleet $label N=$n: CPU of all its processes" "$(/usr/bin/python3 -c "print(f'{100 * ($c1 - $c0) / $hz / (($t1 - $t0) / 1e9):.3g}')")" "% of a core"
   row "fleet $label N=$n: peak memory of all its processes (VmHWM)" "$kb" kB
 }
-for n in 1 10 100; do
+for n in $fleets; do
   fleet_of "nodelets factor 1" "$n" nodelet:=true realtime_factor:=1
   fleet_of "nodelets lockstep" "$n" nodelet:=true lockstep:=true realtime_factor:=0
 done
-fleet_of "processes factor 1" 100 nodelet:=false realtime_factor:=1
-fleet_of "processes lockstep" 100 nodelet:=false lockstep:=true realtime_factor:=0
+fleet_of "processes factor 1" "$big" nodelet:=false realtime_factor:=1
+fleet_of "processes lockstep" "$big" nodelet:=false lockstep:=true realtime_factor:=0
 
-# 5. A fleet of 100 sent to its goals (A-D, robot i gets goal i mod 4) in lockstep, end to end.
+# 5. A fleet of 100 (3 in the smoke run) sent to its goals (A-D, robot i gets goal i mod 4) in lockstep, end to end.
 start=$(date +%s%N)
-roslaunch -p "$port" diffbot_bringup fleet.launch ns:=b_fleet_goals robots:=100 lockstep:=true realtime_factor:=0 \
+roslaunch -p "$port" diffbot_bringup fleet.launch ns:=b_fleet_goals robots:="$big" lockstep:=true realtime_factor:=0 \
   results_file:="$out/bench_fleet_goals.csv" >"$out/bench_fleet_goals.log" 2>&1 || fail "fleet.launch with goals"
 end=$(date +%s%N)
 rosparam delete /use_sim_time >/dev/null 2>&1
 [ -s "$out/bench_fleet_goals.csv" ] || fail "fleet goals: no results file"
-row "fleet of 100 (nodelets, lockstep) to 100 goals: goals reached" "$(awk -F, 'NR > 1 && $6 == 1' "$out/bench_fleet_goals.csv" | wc -l)" "of 100"
-row "fleet of 100 (nodelets, lockstep) to 100 goals: roslaunch to exit" "$(( (end - start) / 1000000 ))" ms
+row "fleet of $big (nodelets, lockstep) to its goals: goals reached" "$(awk -F, 'NR > 1 && $6 == 1' "$out/bench_fleet_goals.csv" | wc -l)" "of $big"
+row "fleet of $big (nodelets, lockstep) to its goals: roslaunch to exit" "$(( (end - start) / 1000000 ))" ms
 
 # 6. The four-point experiment end to end (start-up included), lockstep at full speed.
 start=$(date +%s%N)

@@ -59,9 +59,11 @@ void trimHistory(Map& by_stamp)
     by_stamp.erase(by_stamp.begin());
   }
 }
-/// Subscriber queue of the sampled topics: covers the odometry between two polls at any
-/// realtime factor (100 Hz odometry at 100x gives 10 messages per wall ms) [messages].
-constexpr uint32_t kQueueSize = 1000;
+/// Subscriber queue of the sampled topics [messages]. Every message is a CSV row or part of one,
+/// so none may be dropped: at full lockstep speed (100 Hz odometry at 50x is 5 messages per wall
+/// ms) a runner starved of CPU on a busy machine can fall seconds behind, and a queue of 1000 once
+/// lost the last half second of wheel commands of a goal.
+constexpr uint32_t kQueueSize = 50000;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
