@@ -47,4 +47,24 @@ body = '' if rc == 0 else f'<failure message="tools/bench.sh --smoke failed">{es
 open(out, 'w').write(f'<testsuite name="bench" tests="1"><testcase classname="bench" name="smoke">{body}</testcase></testsuite>\n')
 PY
 echo "bench smoke: $([ $bench_rc -eq 0 ] && echo ok || echo FAILED), log in $bench_log"
+
+# The four-point experiment on two hosts (network namespaces, one master): three JUnit cases that
+# the script writes itself (skipped where namespaces or netem cannot be made). Should it end
+# without writing them, one failed case records that.
+two_host_log="$results/two_host/two_host.log"
+mkdir -p "$results/two_host"
+"$root/tools/two_host_test.sh" "$results/two_host/two_host.xml" "$ws/two_host" >"$two_host_log" 2>&1
+two_host_rc=$?
+if [ ! -s "$results/two_host/two_host.xml" ]; then
+  /usr/bin/python3 - "$two_host_log" "$two_host_rc" "$results/two_host/two_host.xml" <<'PY'
+import re, sys
+from xml.sax.saxutils import escape
+log, rc, out = open(sys.argv[1], errors='replace').read(), int(sys.argv[2]), sys.argv[3]
+log = re.sub('[\x00-\x08\x0b\x0c\x0e-\x1f]', '', log)
+body = f'<failure message="tools/two_host_test.sh ended with status {rc} and wrote no results">{escape(log)}</failure>'
+open(out, 'w').write(f'<testsuite name="two_host" tests="1"><testcase classname="two_host" name="script">{body}</testcase></testsuite>\n')
+PY
+fi
+grep -E '^two_host: [abc]_[a-z_]+ +(passed|failed|skipped) ' "$two_host_log" || echo "two_host: no result"
+echo "two hosts: log in $two_host_log"
 /usr/bin/python3 "$root/tools/summarize_results.py" "$results"
