@@ -97,4 +97,9 @@ if(CATKIN_ENABLE_TESTING)
     POSTURE_CONTROLLER_EXECUTABLE="$<TARGET_FILE:posture_controller_node>"
   )
   add_dependencies(test_posture_controller_node posture_controller_node ${catkin_EXPORTED_TARGETS})
+
+  # Lockstep with /clock lagging behind /odom (a lossy link): fresh odometry is not stale.
+  add_rostest_gtest(test_lockstep_clock_lag test/lockstep_clock_lag.test test/test_lockstep_clock_lag.cpp)
+  target_link_libraries(test_lockstep_clock_lag ${catkin_LIBRARIES})
+  add_dependencies(test_lockstep_clock_lag posture_controller_node ${catkin_EXPORTED_TARGETS})
 endif()

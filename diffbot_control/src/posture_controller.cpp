@@ -142,7 +142,11 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
   robot_velocity_.v = std::isfinite(v) ? v : 0.0;
   robot_velocity_.omega = std::isfinite(omega) ? omega : 0.0;
   const ros::Time now = ros::Time::now();
-  last_odom_time_ = now.isZero() ? msg->header.stamp : now;
+  // Odometry ages from its arrival on this node's clock, but never from before its own stamp:
+  // where /clock lags behind /odom (a /clock message held up in a TCP retransmission while the
+  // odometry flows on), a lockstep tick, computed at the odometry's stamp, would otherwise find
+  // odometry that has just arrived older than odom_timeout and command zero.
+  last_odom_time_ = now.isZero() ? msg->header.stamp : std::max(now, msg->header.stamp);
   if (!msg->header.frame_id.empty())
   {
     odom_frame_ = stripSlash(msg->header.frame_id);
