@@ -49,8 +49,9 @@ PY
 echo "bench smoke: $([ $bench_rc -eq 0 ] && echo ok || echo FAILED), log in $bench_log"
 
 # The four-point experiment on two hosts (network namespaces, one master): three JUnit cases that
-# the script writes itself (skipped where namespaces or netem cannot be made). Should it end
-# without writing them, one failed case records that.
+# the script writes itself (all skipped where no namespaces can be made; b and c where neither
+# kernel netem nor the user-space relay can be had). Should it end without writing them, one
+# failed case records that.
 two_host_log="$results/two_host/two_host.log"
 mkdir -p "$results/two_host"
 "$root/tools/two_host_test.sh" "$results/two_host/two_host.xml" "$ws/two_host" >"$two_host_log" 2>&1

@@ -3,7 +3,8 @@
 #
 #   tools/two_host_test.sh <junit.xml> [work_dir]
 #
-# Two network namespaces on this machine act as the hosts, joined by a veth pair:
+# Two network namespaces on this machine act as the hosts, joined by a veth pair (for b and c,
+# where netem is missing, by the user-space relay below instead):
 #   host A  10.231.0.1  roscore and the simulator   (diffbot_bringup/test/two_host/sim_host.launch)
 #   host B  10.231.0.2  the controller, robot_state_publisher, path_publisher and the scenario
 #                       runner                      (diffbot_bringup/test/two_host/controller_host.launch)
@@ -12,22 +13,40 @@
 #   a_lockstep        lockstep, bare link: every goal reached; goal_*.csv and summary.csv
 #                     byte-identical to a one-host reference run of four_points.launch (lockstep,
 #                     realtime_factor 0), made first inside host A on its own loopback
-#   b_lockstep_netem  the same with `tc qdisc ... netem delay 5ms loss 1%` on both ends of the veth
-#   c_paced_netem     lockstep:=false realtime_factor:=1 with the same netem: every goal reached,
-#                     position_error <= xy_tolerance and |yaw_error| <= yaw_tolerance (diffbot.yaml)
+#   b_lockstep_netem  the same over an impaired link: 5 ms delay and 1 % loss each way
+#   c_paced_netem     lockstep:=false realtime_factor:=1 over the same impaired link: every goal
+#                     reached, position_error <= xy_tolerance and |yaw_error| <= yaw_tolerance
+#                     (diffbot.yaml)
+# The impairment of b and c, the first that can be had:
+#   kernel netem      `tc qdisc add dev <veth> root netem delay 5ms loss 1%` on both veth ends
+#   user-space relay  where netem cannot be added (a kernel without sch_netem): the veth is
+#                     replaced by two TUN devices, one in each namespace, and tools/netem_relay.py
+#                     in the root namespace copies the packets between them, holding each 5 ms and
+#                     dropping 1 % in each direction (seeded); a fresh relay per case
+# Before its nodes start, every case measures its link with tools/link_probe.py (500 UDP
+# datagrams 2 ms apart from host B to an echo on host A) and prints the RTT and the loss; on an
+# impaired link the case fails unless the median RTT is at least 1.8 x the one-way delay (9 ms)
+# and the loss above 0 and below max(5 %, 2.5 x the expected round-trip loss) (5 %).
 # Skips (a <skipped> case in the JUnit file, not a failure):
 #   no network namespace can be made (not root, no CONFIG_NET_NS, no `ip`): all three cases
-#   no netem qdisc can be added (kernel without sch_netem, no `tc`): b and c; a still runs
+#   neither netem nor the relay can be had (no sch_netem and no /dev/net/tun): b and c, with both
+#   reasons; a still runs
 # Environment:
 #   DIFFBOT_WS                 the catkin workspace (default build/ws), built by tools/setup.sh
+#   TWO_HOST_IMPAIRMENT        auto (default): netem, else the relay; netem: netem only (b and c
+#                              are skipped without it); relay: the relay even where netem works
 #   TWO_HOST_FORCE_SKIP=1      act as if `ip netns add` had failed (exercises the skip path)
 #   TWO_HOST_FORCE_NO_NETEM=1  act as if netem could not be added
-#   TWO_HOST_BARE_LINK=1       where netem cannot be added, run b and c over the bare link instead
-#                              of skipping them (checks the script itself; they then say "netem off")
-#   TWO_HOST_NETEM             netem options (default "delay 5ms loss 1%")
+#   TWO_HOST_FORCE_NO_TUN=1    act as if the relay could not make its TUN devices
+#   TWO_HOST_BARE_LINK=1       where no impairment can be had, run b and c over the bare link
+#                              instead of skipping them (checks the script itself)
+#   TWO_HOST_NETEM             netem options (default "delay 5ms loss 1%"); the relay understands
+#                              only the form "delay <n>ms loss <p>%"
+#   TWO_HOST_RELAY_SEED        seed of the relay's losses (default 1)
 #   TWO_HOST_CASE_TIMEOUT      wall-clock limit of one case [s] (default 120)
 # Every wait is a condition polled against a deadline. A trap stops every process left in the
-# two namespaces (by the ids `ip netns pids` gives) and deletes the namespaces, also on failure.
+# two namespaces (by the ids `ip netns pids` gives) and the relay, and deletes the namespaces,
+# also on failure.
 # Exit code: 0 unless a case failed; 2 on a usage error.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -60,12 +79,33 @@ ip_b=10.231.0.2
 port=11621       # the master of the two-host cases, on host A
 ref_port=11622   # the master of the reference run, on host A's loopback
 uri="http://$ip_a:$port"
+tun_a="dbth$$ta"  # the relay's devices: made in the root namespace, then moved to ns_a and ns_b
+tun_b="dbth$$tb"
+probe_port=11631 # tools/link_probe.py's echo on host A
+probe_count=500
+probe_interval_ms=2
 netem_opts="${TWO_HOST_NETEM:-delay 5ms loss 1%}"
 read -r -a netem_args <<<"$netem_opts"
+impairment_mode="${TWO_HOST_IMPAIRMENT:-auto}"
+case "$impairment_mode" in
+  auto | netem | relay) ;;
+  *)
+    echo "two_host: TWO_HOST_IMPAIRMENT must be auto, netem or relay, not '$impairment_mode'" >&2
+    exit 2
+    ;;
+esac
+relay_seed="${TWO_HOST_RELAY_SEED:-1}"
+# The delay [ms] and loss [%] for the relay and for the link check; empty when netem_opts has
+# another form (the relay cannot be used then, and the link is measured but not checked).
+delay_ms="" loss_pct=""
+if [[ $netem_opts =~ ^delay\ ([0-9]+(\.[0-9]+)?)ms\ loss\ ([0-9]+(\.[0-9]+)?)%$ ]]; then
+  delay_ms="${BASH_REMATCH[1]}"
+  loss_pct="${BASH_REMATCH[3]}"
+fi
 case_timeout="${TWO_HOST_CASE_TIMEOUT:-120}"
 kill_grace=10    # [s] between SIGINT and SIGKILL when stopping a case
 cases=(a_lockstep b_lockstep_netem c_paced_netem)
-declare -A status message seconds tailfile
+declare -A status message seconds tailfile details
 
 log() { echo "two_host: $*"; }
 
@@ -98,10 +138,22 @@ stop_namespace_processes() {
   started=()
 }
 
+relay_pid=""       # the running tools/netem_relay.py (root namespace)
+relay_counters="" # its last line of counters, once stopped
+
+# Stops the relay; its TUN devices go with it.
+stop_relay() {
+  [ -n "$relay_pid" ] || return 0
+  kill -TERM "$relay_pid" 2>/dev/null
+  wait "$relay_pid" 2>/dev/null
+  relay_pid=""
+}
+
 # shellcheck disable=SC2317  # run by the trap
 cleanup() {
   trap - EXIT INT TERM
   stop_namespace_processes
+  stop_relay
   local ns
   for ns in "${made_ns[@]}"; do ip netns del "$ns" 2>/dev/null; done
   # a veth end still in the root namespace (setup failed half-way) goes with its peer
@@ -115,7 +167,8 @@ trap 'log "interrupted"; exit 130' INT TERM
 write_junit() {
   local args=() c
   for c in "${cases[@]}"; do
-    args+=("$c" "${status[$c]:-failed}" "${seconds[$c]:-0}" "${message[$c]:-not run}" "${tailfile[$c]:-}")
+    args+=("$c" "${status[$c]:-failed}" "${seconds[$c]:-0}" "${message[$c]:-not run}" "${tailfile[$c]:-}"
+      "${details[$c]:-}")
   done
   /usr/bin/python3 - "$junit" "${args[@]}" <<'PY'
 import re, sys
@@ -124,8 +177,8 @@ out, rest = sys.argv[1], sys.argv[2:]
 # roslaunch colours its output: XML 1.0 allows no control characters but tab and newlines
 bad = re.compile('[\x00-\x08\x0b\x0c\x0e-\x1f]')
 cases, failures, skipped = [], 0, 0
-for i in range(0, len(rest), 5):
-    name, state, secs, msg, tail = rest[i:i + 5]
+for i in range(0, len(rest), 6):
+    name, state, secs, msg, tail, details = rest[i:i + 6]
     msg = bad.sub('', msg)
     if state == 'passed':
         body = ''
@@ -141,6 +194,8 @@ for i in range(0, len(rest), 5):
             except OSError:
                 pass
         body = f'<failure message={quoteattr(msg)}>{escape(bad.sub("", text))}</failure>'
+    if details:  # the impairment used, the measured link, the relay's counters
+        body += f'<system-out>{escape(bad.sub("", details))}</system-out>'
     cases.append(f'<testcase classname="two_host" name="{name}" time="{secs}">{body}</testcase>')
 open(out, 'w').write(f'<testsuite name="two_host" tests="{len(cases)}" failures="{failures}" '
                      f'skipped="{skipped}">' + ''.join(cases) + '</testsuite>\n')
@@ -278,63 +333,154 @@ fail_case() {  # message
   collect_tail
 }
 
-# run_case <name> <lockstep> <realtime_factor> <netem on|off> <identical|tolerance>
-run_case() {
-  current="$1"
-  local lockstep="$2" factor="$3" netem="$4" mode="$5"
-  case_dir="$work/$current"
-  rm -rf "$case_dir"
-  mkdir -p "$case_dir/ros"
-  local results="$case_dir/results" t0 deadline rc master_pid sim_pid ctrl_pid verdict
-  t0="$(now)"
-  deadline=$((SECONDS + case_timeout))
-  log "$current: lockstep:=$lockstep realtime_factor:=$factor, netem $netem"
+# ---- the link ------------------------------------------------------------------------------
+# The link check's limits (see the header): "-" where not checked.
+min_rtt_ms=- max_loss_pct=-
+if [ -n "$delay_ms" ]; then
+  min_rtt_ms="$(awk -v d="$delay_ms" 'BEGIN { print (d > 0 ? 1.8 * d : "-") }')"
+  max_loss_pct="$(awk -v p="$loss_pct" 'BEGIN {
+    rt = 100 * (1 - (1 - p / 100) ^ 2)   # a round trip crosses the link twice
+    print (p > 0 ? (2.5 * rt > 5 ? 2.5 * rt : 5) : "-") }')"
+fi
 
+# start_relay <log>: starts tools/netem_relay.py in the root namespace ($relay_pid) and waits
+# for it to have made its two TUN devices. Returns 1 with the reason in $link_err when it cannot.
+start_relay() {
+  local out="$1" rc
+  "$root/tools/netem_relay.py" "$tun_a" "$tun_b" "$delay_ms" "$loss_pct" "$relay_seed" \
+    </dev/null >"$out" 2>&1 &
+  relay_pid=$!
+  wait_until $((SECONDS + 10)) "$relay_pid" grep -q '^netem_relay: ready' "$out"
+  rc=$?
+  [ $rc -eq 0 ] && return 0
+  stop_relay
+  link_err="tools/netem_relay.py did not start ($([ $rc -eq 2 ] && echo 'it ended' || echo 'deadline 10 s')):"
+  link_err+=" $(tr '\n' ' ' <"$out")"
+  return 1
+}
+
+# start_relay_link <log>: a fresh relay, its devices moved into the hosts with the hosts'
+# addresses (point to point). Returns 1 with the reason in $link_err.
+start_relay_link() {
+  local err
+  start_relay "$1" || return 1
+  if ! err="$( {
+    ip link set "$tun_a" netns "$ns_a" && ip link set "$tun_b" netns "$ns_b" &&
+      # no IPv6 link-local address (no router solicitation): only the test's traffic crosses
+      ip -n "$ns_a" link set dev "$tun_a" addrgenmode none &&
+      ip -n "$ns_b" link set dev "$tun_b" addrgenmode none &&
+      ip -n "$ns_a" addr add "$ip_a" peer "$ip_b" dev "$tun_a" &&
+      ip -n "$ns_b" addr add "$ip_b" peer "$ip_a" dev "$tun_b" &&
+      ip -n "$ns_a" link set "$tun_a" up && ip -n "$ns_b" link set "$tun_b" up
+  } 2>&1)"; then
+    stop_relay
+    link_err="the relay's TUN devices could not be moved into the hosts: ${err//$'\n'/ }"
+    return 1
+  fi
+}
+
+# probe_link <check yes|no>: measures the link from host B to an echo on host A into $link_line;
+# with yes returns 1 when the delay or the loss is not there.
+probe_link() {
+  local limits=() echo_pid rc
+  [ "$1" != yes ] || limits=("$min_rtt_ms" "$max_loss_pct")
+  ip netns exec "$ns_a" "$root/tools/link_probe.py" echo "$ip_a" "$probe_port" 30 \
+    </dev/null >"$case_dir/link_echo.log" 2>&1 &
+  echo_pid=$!
+  link_line="$(ip netns exec "$ns_b" "$root/tools/link_probe.py" probe "$ip_a" "$probe_port" \
+    "$probe_count" "$probe_interval_ms" "${limits[@]}" 2>&1)"
+  rc=$?
+  kill "$echo_pid" 2>/dev/null
+  wait "$echo_pid" 2>/dev/null
+  link_line="${link_line//$'\n'/ }"
+  return $rc
+}
+
+# ---- one case ------------------------------------------------------------------------------
+# run_nodes <lockstep> <realtime_factor> <results dir> <t0> <deadline>: the master and the
+# simulator on host A, then the controller's half on host B until the scenario runner ends.
+run_nodes() {
+  local lockstep="$1" factor="$2" results="$3" t0="$4" deadline="$5" rc master_pid sim_pid ctrl_pid
   start "$ns_a" "$ip_a" "$case_dir/master.log" roscore -p "$port"
   master_pid=$last_pid
   wait_until "$deadline" "$master_pid" master_has "$ns_b" up
   rc=$?
   if [ $rc -ne 0 ]; then
     fail_case "the master at $uri did not answer host B ($([ $rc -eq 2 ] && echo 'roscore ended' || echo 'deadline'))"
+    return
+  fi
+  log "$current: master up after $(elapsed "$t0") s"
+  start "$ns_a" "$ip_a" "$case_dir/host_a.log" roslaunch --skip-log-check "$launch_dir/sim_host.launch" \
+    lockstep:="$lockstep" realtime_factor:="$factor"
+  sim_pid=$last_pid
+  wait_until "$deadline" "$sim_pid" master_has "$ns_b" publisher /odom
+  rc=$?
+  if [ $rc -ne 0 ]; then
+    fail_case "the simulator on host A did not advertise /odom ($([ $rc -eq 2 ] && echo 'its launch ended' || echo 'deadline'))"
+    return
+  fi
+  log "$current: simulator up after $(elapsed "$t0") s"
+  start "$ns_b" "$ip_b" "$case_dir/host_b.log" roslaunch --skip-log-check "$launch_dir/controller_host.launch" \
+    results_dir:="$results"
+  ctrl_pid=$last_pid
+  wait_until "$deadline" "$sim_pid" not_running "$ctrl_pid"
+  rc=$?
+  if [ $rc -eq 1 ]; then
+    fail_case "the run did not end within $case_timeout s"
+  elif [ $rc -eq 2 ]; then
+    fail_case "the simulator's launch on host A ended during the run"
   else
-    log "$current: master up after $(elapsed "$t0") s"
-    start "$ns_a" "$ip_a" "$case_dir/host_a.log" roslaunch --skip-log-check "$launch_dir/sim_host.launch" \
-      lockstep:="$lockstep" realtime_factor:="$factor"
-    sim_pid=$last_pid
-    wait_until "$deadline" "$sim_pid" master_has "$ns_b" publisher /odom
-    rc=$?
-    if [ $rc -ne 0 ]; then
-      fail_case "the simulator on host A did not advertise /odom ($([ $rc -eq 2 ] && echo 'its launch ended' || echo 'deadline'))"
-    else
-      log "$current: simulator up after $(elapsed "$t0") s"
-      start "$ns_b" "$ip_b" "$case_dir/host_b.log" roslaunch --skip-log-check "$launch_dir/controller_host.launch" \
-        results_dir:="$results"
-      ctrl_pid=$last_pid
-      wait_until "$deadline" "$sim_pid" not_running "$ctrl_pid"
-      rc=$?
-      if [ $rc -eq 1 ]; then
-        fail_case "the run did not end within $case_timeout s"
-      elif [ $rc -eq 2 ]; then
-        fail_case "the simulator's launch on host A ended during the run"
-      else
-        log "$current: run ended after $(elapsed "$t0") s"
-      fi
-    fi
+    log "$current: run ended after $(elapsed "$t0") s"
+  fi
+}
+
+# run_case <name> <lockstep> <realtime_factor> <link bare|netem|relay> <identical|tolerance>:
+# the link (a fresh relay for "relay"), its check, the nodes, the verdict. The impairment is
+# described by $link_desc (long) and $link_name (short).
+run_case() {
+  current="$1"
+  local lockstep="$2" factor="$3" link="$4" mode="$5"
+  case_dir="$work/$current"
+  rm -rf "$case_dir"
+  mkdir -p "$case_dir/ros"
+  local results="$case_dir/results" t0 deadline verdict check=yes
+  t0="$(now)"
+  deadline=$((SECONDS + case_timeout))
+  [ "$link" != bare ] || check=no
+  log "$current: lockstep:=$lockstep realtime_factor:=$factor; impairment: $link_desc"
+  details[$current]="impairment: $link_desc"
+  link_line=""
+  relay_counters=""
+  if [ "$link" = relay ] && ! start_relay_link "$case_dir/relay.log"; then
+    fail_case "$link_err"
+  elif ! probe_link "$check"; then
+    fail_case "link check failed: $link_line"
+  else
+    log "$current: link (host B -> host A, $probe_count UDP datagrams): $link_line"
+    run_nodes "$lockstep" "$factor" "$results" "$t0" "$deadline"
   fi
   stop_namespace_processes
+  if [ -n "$relay_pid" ]; then
+    stop_relay
+    relay_counters="$(grep '^netem_relay: .* received ' "$case_dir/relay.log" | tail -n 1)"
+    log "$current: ${relay_counters:-netem_relay: no counters}"
+  fi
   seconds[$current]="$(elapsed "$t0")"
+  [ -z "$link_line" ] || details[$current]+=$'\n'"link (host B -> host A, $probe_count UDP datagrams): $link_line"
+  [ -z "$relay_counters" ] || details[$current]+=$'\n'"$relay_counters"
   if [ "${status[$current]:-}" != failed ]; then
     local against="$config"
     [ "$mode" = tolerance ] || against="$work/reference/results"
     if verdict="$(check_results "$results" "$mode" "$against")"; then
       status[$current]=passed
-      message[$current]="${seconds[$current]} s wall, netem $netem; $verdict"
+      message[$current]="${seconds[$current]} s wall, $link_name; link $link_line; $verdict"
     else
-      fail_case "${seconds[$current]} s wall, netem $netem; $verdict"
+      fail_case "${seconds[$current]} s wall, $link_name; link $link_line; $verdict"
     fi
   else
-    message[$current]+=" (after ${seconds[$current]} s wall, netem $netem)"
+    message[$current]+=" (after ${seconds[$current]} s wall, $link_name)"
   fi
+  details[$current]+=$'\n'"${message[$current]}"
   log "$current: ${message[$current]}"
 }
 
@@ -409,51 +555,86 @@ if [ $ref_ok -ne 0 ]; then
   fail_case "the one-host reference run failed ($ref_verdict)"
   seconds[a_lockstep]=0
 else
-  run_case a_lockstep true 0 off identical
+  link_name="bare link" link_desc="none (the bare veth)"
+  run_case a_lockstep true 0 bare identical
 fi
 
-# ---- netem on both ends --------------------------------------------------------------------
-netem="on ($netem_opts)"
-# The kernel loads sch_netem by itself through modprobe; asking first gives the reason if it cannot.
-modprobe_err=""
-if ! command -v modprobe >/dev/null 2>&1; then
-  modprobe_err="no modprobe to load sch_netem: Debian package kmod"
-elif ! err="$(modprobe sch_netem 2>&1)"; then
-  modprobe_err="${err//$'\n'/ }"
-fi
-if [ "${TWO_HOST_FORCE_NO_NETEM:-0}" = 1 ]; then
-  netem_err="netem unavailable (TWO_HOST_FORCE_NO_NETEM=1 given)"
-elif ! command -v tc >/dev/null 2>&1; then
-  netem_err="netem unavailable: no 'tc' command (Debian package iproute2)"
-elif ! err="$(ip netns exec "$ns_a" tc qdisc add dev "$veth_a" root netem "${netem_args[@]}" 2>&1 &&
-  ip netns exec "$ns_b" tc qdisc add dev "$veth_b" root netem "${netem_args[@]}" 2>&1)"; then
-  netem_err="netem unavailable: 'tc qdisc add dev <veth> root netem $netem_opts' failed: ${err//$'\n'/ }"
-  [ -z "$modprobe_err" ] || netem_err+=" ($modprobe_err)"
-  # one end may have it: take it off, so a bare-link run is really bare
-  ip netns exec "$ns_a" tc qdisc del dev "$veth_a" root 2>/dev/null
-  ip netns exec "$ns_b" tc qdisc del dev "$veth_b" root 2>/dev/null
+# ---- the impairment of b and c: kernel netem, else the user-space relay --------------------
+link="" netem_err="" relay_err=""
+if [ "$impairment_mode" = relay ]; then
+  netem_err="not tried (TWO_HOST_IMPAIRMENT=relay given)"
 else
-  netem_err=""
-  log "netem $netem_opts on $veth_a and $veth_b"
-fi
-if [ -n "$netem_err" ]; then
-  log "$netem_err"
-  if [ "${TWO_HOST_BARE_LINK:-0}" = 1 ]; then
-    log "TWO_HOST_BARE_LINK=1: running b and c over the bare link"
-    netem=off
+  # The kernel loads sch_netem by itself through modprobe; asking first gives the reason if it cannot.
+  modprobe_err=""
+  if ! command -v modprobe >/dev/null 2>&1; then
+    modprobe_err="no modprobe to load sch_netem: Debian package kmod"
+  elif ! err="$(modprobe sch_netem 2>&1)"; then
+    modprobe_err="${err//$'\n'/ }"
   fi
+  if [ "${TWO_HOST_FORCE_NO_NETEM:-0}" = 1 ]; then
+    netem_err="TWO_HOST_FORCE_NO_NETEM=1 given"
+  elif ! command -v tc >/dev/null 2>&1; then
+    netem_err="no 'tc' command (Debian package iproute2)"
+  elif ! err="$(ip netns exec "$ns_a" tc qdisc add dev "$veth_a" root netem "${netem_args[@]}" 2>&1 &&
+    ip netns exec "$ns_b" tc qdisc add dev "$veth_b" root netem "${netem_args[@]}" 2>&1)"; then
+    netem_err="'tc qdisc add dev <veth> root netem $netem_opts' failed: ${err//$'\n'/ }"
+    [ -z "$modprobe_err" ] || netem_err+=" ($modprobe_err)"
+    # one end may have it: take it off, so a bare or relayed link is not netem'd as well
+    ip netns exec "$ns_a" tc qdisc del dev "$veth_a" root 2>/dev/null
+    ip netns exec "$ns_b" tc qdisc del dev "$veth_b" root 2>/dev/null
+  else
+    link=netem
+    link_name="kernel netem"
+    link_desc="kernel netem ($netem_opts on $veth_a and $veth_b)"
+  fi
+  [ -z "$netem_err" ] || log "netem unavailable: $netem_err"
+fi
+if [ -z "$link" ]; then
+  if [ "$impairment_mode" = netem ]; then
+    relay_err="not tried (TWO_HOST_IMPAIRMENT=netem given)"
+  elif [ "${TWO_HOST_FORCE_NO_TUN:-0}" = 1 ]; then
+    relay_err="TWO_HOST_FORCE_NO_TUN=1 given"
+  elif [ ! -c /dev/net/tun ]; then
+    relay_err="no /dev/net/tun (a kernel without CONFIG_TUN, or a container without the device)"
+  elif [ -z "$delay_ms" ]; then
+    relay_err="TWO_HOST_NETEM '$netem_opts' is not of the form 'delay <n>ms loss <p>%'"
+  elif ! start_relay "$work/relay_trial.log"; then   # can it make its devices?
+    relay_err="$link_err"
+  else
+    stop_relay
+    # the veth goes (deleting one end deletes both): the relay's devices take its addresses
+    if ! err="$(ip -n "$ns_a" link del "$veth_a" 2>&1)"; then
+      relay_err="the veth could not be deleted to make room for it: ${err//$'\n'/ }"
+    else
+      link=relay
+      link_name="user-space relay"
+      link_desc="user-space relay (netem unavailable: $netem_err): tools/netem_relay.py, TUN devices"
+      link_desc+=" $tun_a in host A and $tun_b in host B, delay $delay_ms ms and loss $loss_pct % each way,"
+      link_desc+=" seed $relay_seed"
+    fi
+  fi
+  [ -z "$relay_err" ] || log "user-space relay unavailable: $relay_err"
+fi
+[ -z "$link" ] || log "impairment of b and c: $link_desc"
+if [ -z "$link" ] && [ "${TWO_HOST_BARE_LINK:-0}" = 1 ]; then
+  log "TWO_HOST_BARE_LINK=1: running b and c over the bare link"
+  link=bare
+  link_name="no impairment (TWO_HOST_BARE_LINK=1)"
+  link_desc="none: the bare veth, TWO_HOST_BARE_LINK=1 given (netem unavailable: $netem_err;"
+  link_desc+=" user-space relay unavailable: $relay_err)"
 fi
 
-if [ -n "$netem_err" ] && [ "$netem" != off ]; then
-  skip_cases "$netem_err" b_lockstep_netem c_paced_netem
+if [ -z "$link" ]; then
+  skip_cases "netem unavailable: $netem_err; user-space relay unavailable: $relay_err" \
+    b_lockstep_netem c_paced_netem
 else
   if [ $ref_ok -ne 0 ]; then
     current=b_lockstep_netem case_dir="$work/reference"
     fail_case "the one-host reference run failed ($ref_verdict)"
     seconds[b_lockstep_netem]=0
   else
-    run_case b_lockstep_netem true 0 "$netem" identical
+    run_case b_lockstep_netem true 0 "$link" identical
   fi
-  run_case c_paced_netem false 1 "$netem" tolerance
+  run_case c_paced_netem false 1 "$link" tolerance
 fi
 finish
