@@ -32,10 +32,6 @@
     <remap from="/tf" to="tf"/>
     <remap from="/tf_static" to="tf_static"/>
 
-    <!-- A finished action goal stays in the status list for this long [s, sim]. actionlib's 5 s is
-         milliseconds of wall time at full lockstep speed: a client that lags a little would see its
-         goal vanish from the list before its result arrives and declare it LOST. -->
-    <param name="go_to_pose/status_list_timeout" value="60.0"/>
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
           output="screen" required="true"/>
     <node unless="$(arg nodelet)" pkg="diffbot_control" type="posture_controller_node" name="posture_controller"

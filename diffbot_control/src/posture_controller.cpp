@@ -38,6 +38,23 @@ PoseInput toPoseInput(const geometry_msgs::Pose& pose)
   return input;
 }
 
+/// How long actionlib keeps a finished goal in its status list [s, ROS time]. Its default of 5 s is
+/// milliseconds of wall time at full lockstep speed: a client that lags a little would find its
+/// goal gone from the list before its result arrives and declare it LOST.
+constexpr double kStatusListTimeout = 60.0;
+
+/// The robot's node handle, with go_to_pose/status_list_timeout set to kStatusListTimeout unless
+/// the user has set it; called before the action server reads it.
+const ros::NodeHandle& withStatusListTimeout(const ros::NodeHandle& nh)
+{
+  const std::string key = "go_to_pose/status_list_timeout";
+  if (!nh.hasParam(key))
+  {
+    nh.setParam(key, kStatusListTimeout);
+  }
+  return nh;
+}
+
 std::string describePose(const Pose2D& pose)
 {
   std::ostringstream text;
@@ -84,7 +101,7 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   , law_(params_.gains)
   , tf_buffer_(std::move(tf_buffer))
   , action_server_(
-        nh_, "go_to_pose", [this](GoalHandle handle) { actionGoalCallback(handle); },
+        withStatusListTimeout(nh_), "go_to_pose", [this](GoalHandle handle) { actionGoalCallback(handle); },
         [this](GoalHandle handle) { actionCancelCallback(handle); }, false)
   , reconfigure_server_(reconfigure_mutex_, private_nh_)
   , diagnostics_(nh_, private_nh_)
@@ -143,9 +160,11 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
   robot_velocity_.v = std::isfinite(v) ? v : 0.0;
   robot_velocity_.omega = std::isfinite(omega) ? omega : 0.0;
   const ros::Time now = ros::Time::now();
-  // Received no earlier than stamped: where this process's clock lags the simulator's stamps (its
-  // /clock arrives on another connection or thread than the odometry), the stamp is the better time.
-  last_odom_time_ = std::max(now, msg->header.stamp);
+  // Odometry ages from its arrival on this node's clock, but never from before its own stamp:
+  // where /clock lags behind /odom (a /clock message held up in a TCP retransmission while the
+  // odometry flows on), a lockstep tick, computed at the odometry's stamp, would otherwise find
+  // odometry that has just arrived older than odom_timeout and command zero.
+  last_odom_time_ = now.isZero() ? msg->header.stamp : std::max(now, msg->header.stamp);
   if (!msg->header.frame_id.empty())
   {
     odom_frame_ = stripSlash(msg->header.frame_id);
