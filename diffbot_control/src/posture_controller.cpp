@@ -558,7 +558,15 @@ void PostureController::publishControl(const ros::Time& now)
     }
     state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
     state.message = text.str();
-    publishWheels({}, now);
+    if (!params_.lockstep)
+    {
+      // In lockstep this branch is reached from the clock only (odometry-driven ticks are never
+      // stale), and the simulator waits for this tick's command: either it has stopped, or the
+      // odometry stamped at the tick is still in flight. A zero command stamped with the tick would
+      // stand in for the real one and change the run; the simulator's lockstep_timeout and
+      // watchdog stop the robot if commands stay away.
+      publishWheels({}, now);
+    }
     publishState(state);
     return;
   }
