@@ -19,7 +19,7 @@
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="record" default="false" doc="rosbag the plotted topics into results_dir/diffbot.bag"/>
   <arg name="results_dir" default="$(env PWD)/results" doc="where the CSV files (and the bag) go"/>
-  <arg name="visualisation" default="true" doc="robot_state_publisher and path_publisher; false for the leanest loop"/>
+  <arg name="visualisation" default="$(eval arg('rviz') or arg('record'))" doc="robot_state_publisher and path_publisher, which feed rviz and the bag; by default only with rviz or record (headless they would only compete with the loop for the cores)"/>
   <arg name="required" default="true" doc="end the launch when the runner ends (rostests set false)"/>
 
   <include file="$(find diffbot_bringup)/launch/diffbot.launch">

@@ -489,14 +489,39 @@ void PostureController::timerTick(const ros::Time& now)
 {
   if (params_.lockstep && have_odom_)
   {
-    // Lockstep ticks are driven by the odometry stamped at them (odomCallback). The timer only
-    // acts when that odometry is overdue, to report ODOM_TIMEOUT and command zero.
-    if (last_tick_ >= now || (now - odom_stamp_).toSec() <= params_.odom_timeout)
+    // Lockstep ticks are driven by the odometry stamped at them (odomCallback). The clock only
+    // reports odometry that is overdue, and neither commands nor takes the tick: the simulator
+    // waits for this tick's command, and either it has stopped or the odometry stamped at the
+    // tick is still in flight. A zero command stamped with the tick would stand in for the real
+    // one, and a tick taken here would make the controller skip that odometry when it comes; the
+    // simulator's lockstep_timeout and watchdog stop the robot if commands stay away.
+    if (last_tick_ < now && (now - odom_stamp_).toSec() > params_.odom_timeout)
     {
-      return;
+      reportOverdueOdometry(now);
     }
+    return;
   }
   controlStep(now);
+}
+
+void PostureController::reportOverdueOdometry(const ros::Time& now)
+{
+  std::ostringstream text;
+  text << "odometry on " << odom_sub_.getTopic() << " is " << (now - odom_stamp_).toSec()
+       << " s behind the clock (odom_timeout " << params_.odom_timeout
+       << " s): lockstep, waiting for it without commanding";
+  if (!odom_stale_)
+  {
+    ROS_WARN("%s", text.str().c_str());
+    odom_stale_ = true;
+  }
+  diffbot_msgs::ControllerState state;
+  state.header.stamp = now;
+  state.header.frame_id = odomFrame();
+  state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
+  state.message = text.str();
+  publishState(state);
+  diagnostics_.update();
 }
 
 bool PostureController::isControlTick(const ros::Time& stamp) const
@@ -558,15 +583,7 @@ void PostureController::publishControl(const ros::Time& now)
     }
     state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
     state.message = text.str();
-    if (!params_.lockstep)
-    {
-      // In lockstep this branch is reached from the clock only (odometry-driven ticks are never
-      // stale), and the simulator waits for this tick's command: either it has stopped, or the
-      // odometry stamped at the tick is still in flight. A zero command stamped with the tick would
-      // stand in for the real one and change the run; the simulator's lockstep_timeout and
-      // watchdog stop the robot if commands stay away.
-      publishWheels({}, now);
-    }
+    publishWheels({}, now);
     publishState(state);
     return;
   }

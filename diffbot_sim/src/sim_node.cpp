@@ -125,6 +125,10 @@ void SimNode::waitForLockstepCommands()
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(settings().lockstep_timeout);
   for (const auto& robot : robots_)
   {
+    robot->beginLockstepWait(tick);
+  }
+  for (const auto& robot : robots_)
+  {
     // A robot without a commander is not waited for (its watchdog keeps it at rest).
     while (running() && !robot->commandedFor(tick))
     {

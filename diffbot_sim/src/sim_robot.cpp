@@ -51,6 +51,10 @@ SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSetti
 void SimRobot::wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event)
 {
   const auto& msg = event.getMessage();
+  if (msg->header.stamp < lockstep_tick_)
+  {
+    return;  // lockstep: stale, computed for a tick before the one the simulator waits at
+  }
   const CommandResult result = simulator_.commandWheels({ msg->right, msg->left }, event.getPublisherName());
   if (result == CommandResult::kAccepted)
   {
@@ -142,9 +146,9 @@ void SimRobot::advancePeriod()
 
 bool SimRobot::commandedFor(const ros::Time& tick) const
 {
-  // Until the first command, a commander is still starting (a controller commands only once it has
-  // odometry): waiting for it then would stall the start by lockstep_timeout.
-  return last_command_stamp_ >= tick || last_command_stamp_.isZero() || wheel_cmd_sub_.getNumPublishers() == 0;
+  // Not "or no command yet": a simulator that ran free until the first command would run ahead of
+  // a controller still starting, whose commands would then all be stale, and never wait at all.
+  return last_command_stamp_ >= tick || wheel_cmd_sub_.getNumPublishers() == 0;
 }
 
 void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped& tf)

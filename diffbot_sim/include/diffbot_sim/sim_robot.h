@@ -58,9 +58,16 @@ public:
 
   /**
    * \brief Lockstep: true when the robot need not be waited for at `tick`: a wheel_cmd stamped at
-   *        or after it has arrived, no wheel_cmd has arrived yet, or nobody publishes wheel_cmd.
+   *        or after it has arrived, or nobody publishes wheel_cmd.
    */
   bool commandedFor(const ros::Time& tick) const;
+
+  /**
+   * \brief Lockstep: the simulator now waits at `tick`. From here on a wheel_cmd stamped before it
+   *        is stale (computed from older odometry, say by a controller working off a backlog) and
+   *        is ignored, so the period after the tick is driven by the command stamped at it alone.
+   */
+  void beginLockstepWait(const ros::Time& tick) { lockstep_tick_ = tick; }
 
   /// \brief The robot's simulator (time, model state).
   const Simulator& simulator() const { return simulator_; }
@@ -91,6 +98,7 @@ private:
 
   bool watchdog_was_active_ = true;
   ros::Time last_command_stamp_;  ///< header stamp of the last accepted wheel_cmd [sim time]
+  ros::Time lockstep_tick_;       ///< tick of the current lockstep wait; zero outside lockstep [sim time]
 
   double expected_odom_rate_ = 0.0;  ///< [Hz], referenced by odom_frequency_
   std::unique_ptr<diagnostic_updater::HeaderlessTopicDiagnostic> odom_frequency_;
