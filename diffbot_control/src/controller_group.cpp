@@ -1,7 +1,5 @@
 #include "diffbot_control/controller_group.h"
 
-#include <algorithm>
-#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -36,7 +34,7 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
     ROS_INFO("posture controllers for %zu robots, %s to %s", fleet.size(), nh.resolveName(fleet.front()).c_str(),
              nh.resolveName(fleet.back()).c_str());
   }
-  period_ns_ = std::max<int64_t>(1, std::llround(1.0e9 / params.control_rate));
+  period_ns_ = params.controlPeriodNs();
   timer_ = ros::NodeHandle(nh).createTimer(ros::Duration(1.0 / params.control_rate), &ControllerGroup::timerCallback,
                                            this, true /* oneshot */, false /* autostart */);
   scheduleNextTick(ros::Time::now());

@@ -1,5 +1,6 @@
 #include "diffbot_control/controller_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -31,6 +32,11 @@ std::string ControllerParams::validate(const std::string& key_prefix) const
     }
   }
   return {};
+}
+
+int64_t ControllerParams::controlPeriodNs() const
+{
+  return std::max<int64_t>(1, std::llround(1.0e9 / control_rate));
 }
 
 }  // namespace diffbot_control

@@ -108,7 +108,7 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
 {
   // Every member a callback touches is set before the first subscription: in a nodelet the
   // manager's threads may run callbacks while this constructor is still going.
-  control_period_ns_ = std::max<int64_t>(1, std::llround(1.0e9 / params_.control_rate));
+  control_period_ns_ = params_.controlPeriodNs();
   wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize);
   state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize);
 

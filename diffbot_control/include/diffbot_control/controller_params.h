@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "diffbot_control/posture_law.h"
@@ -34,6 +35,10 @@ struct ControllerParams
    * \return empty when valid, otherwise one line naming the first bad key and its value
    */
   std::string validate(const std::string& key_prefix = "") const;
+
+  /// \brief The control period 1 / control_rate in whole nanoseconds, at least 1 [ns]: the grid of
+  ///        the control ticks, shared by the controllers' timer and their lockstep tick test.
+  int64_t controlPeriodNs() const;
 };
 
 }  // namespace diffbot_control
