@@ -15,7 +15,7 @@ build:
 demo: build
 	tools/demo.sh "$(RESULTS)" $(DEMO_ARGS)
 
-## test: build, catkin_lint, every gtest and rostest; ends with "N passed, N failed"
+## test: build, catkin_lint, every gtest and rostest; ends with "N passed, N failed, N skipped"
 test: build
 	tools/run_tests.sh
 

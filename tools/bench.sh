@@ -7,6 +7,9 @@
 #   four-point experiment end to end.
 #   tools/bench.sh            full run (a few minutes)
 #   tools/bench.sh --smoke    short windows: checks that every benchmark runs and the table is complete
+# Either way the script fails (exit 1, "bench: FAILED: ..." naming the row) when a measurement
+# fails or gives a value that is not a positive finite number, or when a goal is not reached: a
+# smoke run proves that the benchmark works, not how fast the machine is.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
@@ -22,8 +25,19 @@ mkdir -p "$out"
 set +u; source "$ws/devel/setup.bash"; set -u
 csv="$out/bench.csv"
 echo "name,value,unit" >"$csv"
-row() { echo "$1,$2,$3" >>"$csv"; printf '  %-52s %10s %s\n' "$1" "$2" "$3"; }
 fail() { echo "bench: FAILED: $*"; exit 1; }
+# row <name> <value> <unit>: every value of the table is a positive finite number.
+row() {
+  /usr/bin/python3 -c 'import math, sys; v = float(sys.argv[1]); sys.exit(0 if math.isfinite(v) and v > 0 else 1)' \
+    "$2" 2>/dev/null || fail "$1: '$2' is not a positive finite number"
+  echo "$1,$2,$3" >>"$csv"; printf '  %-52s %10s %s\n' "$1" "$2" "$3"
+}
+# rtf_row <name> <namespace> <launch file> <args...>: the RTF of a configuration, its failure fatal.
+rtf_row() {
+  local name=$1 value; shift
+  value=$(rtf_of "$@") || fail "$name: $value"
+  row "$name" "$value" x
+}
 
 # Our own master on a free port, so a running ROS system is not disturbed.
 port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("",0)); print(s.getsockname()[1])')
@@ -76,16 +90,19 @@ peak_kb() {  # namespace, executable -> VmHWM [kB] (peak resident memory); rosla
   local pid; pid=$(pgrep -f "$2 .*__log:=[^ ]*/$1-" | head -n 1)
   [ -n "$pid" ] && awk '/VmHWM/ {print $2}' "/proc/$pid/status" 2>/dev/null || echo nan
 }
-row "RTF simulator alone at realtime_factor 1" "$(rtf_of b_sim1 sim.launch realtime_factor:=1)" x
-row "RTF simulator alone as fast as possible" "$(rtf_of b_sim0 sim.launch realtime_factor:=0)" x
-row "RTF sim + controller (processes) paced at factor 0" "$(rtf_of b_paced diffbot.launch realtime_factor:=0)" x
-row "RTF sim + controller (processes) lockstep" "$(rtf_of b_lock diffbot.launch lockstep:=true realtime_factor:=0)" x
-read -r peak_sim peak_ctl <"$out/bench_peak_b_lock"
-row "RTF sim + controller (processes) lockstep without rsp/path" "$(rtf_of b_lean diffbot.launch lockstep:=true realtime_factor:=0 visualisation:=false)" x
+rtf_row "RTF simulator alone at realtime_factor 1" b_sim1 sim.launch realtime_factor:=1
+rtf_row "RTF simulator alone as fast as possible" b_sim0 sim.launch realtime_factor:=0
+rtf_row "RTF sim + controller (processes) paced at factor 0" b_paced diffbot.launch realtime_factor:=0
+rtf_row "RTF sim + controller (processes) lockstep" b_lock diffbot.launch lockstep:=true realtime_factor:=0
+read -r peak_sim peak_ctl <"$out/bench_peak_b_lock" || fail "no peak memory of the lockstep run"
+rtf_row "RTF sim + controller (processes) lockstep without rsp/path" b_lean diffbot.launch lockstep:=true \
+  realtime_factor:=0 visualisation:=false
 row "peak memory diffbot_sim_node (VmHWM)" "$peak_sim" kB
 row "peak memory posture_controller_node (VmHWM)" "$peak_ctl" kB
-row "RTF sim + controller (nodelets) paced at factor 0" "$(rtf_of b_npaced diffbot.launch nodelet:=true realtime_factor:=0 visualisation:=false)" x
-row "RTF sim + controller (nodelets) lockstep" "$(rtf_of b_nlock diffbot.launch nodelet:=true lockstep:=true realtime_factor:=0 visualisation:=false)" x
+rtf_row "RTF sim + controller (nodelets) paced at factor 0" b_npaced diffbot.launch nodelet:=true realtime_factor:=0 \
+  visualisation:=false
+rtf_row "RTF sim + controller (nodelets) lockstep" b_nlock diffbot.launch nodelet:=true lockstep:=true \
+  realtime_factor:=0 visualisation:=false
 row "peak memory nodelet manager with sim + controller (VmHWM)" "$(cat "$out/bench_peak_b_nlock_manager")" kB
 
 # 4. Fleets: N robots in one simulator and one controller group (fleet.launch), no goals: the
@@ -142,7 +159,9 @@ roslaunch -p "$port" diffbot_bringup fleet.launch ns:=b_fleet_goals robots:="$bi
 end=$(date +%s%N)
 rosparam delete /use_sim_time >/dev/null 2>&1
 [ -s "$out/bench_fleet_goals.csv" ] || fail "fleet goals: no results file"
-row "fleet of $big (nodelets, lockstep) to its goals: goals reached" "$(awk -F, 'NR > 1 && $6 == 1' "$out/bench_fleet_goals.csv" | wc -l)" "of $big"
+fleet_reached=$(awk -F, 'NR > 1 && $6 == 1' "$out/bench_fleet_goals.csv" | wc -l)
+row "fleet of $big (nodelets, lockstep) to its goals: goals reached" "$fleet_reached" "of $big"
+[ "$fleet_reached" -eq "$big" ] || fail "fleet of $big to its goals: only $fleet_reached reached"
 row "fleet of $big (nodelets, lockstep) to its goals: roslaunch to exit" "$(( (end - start) / 1000000 ))" ms
 
 # 6. The four-point experiment end to end (start-up included), lockstep at full speed.
@@ -154,6 +173,7 @@ end=$(date +%s%N)
 reached=$(awk -F, 'NR > 1 && $5 == 1' "$out/bench_four_points/summary.csv" | wc -l)
 row "four-point experiment: roslaunch to exit" "$(( (end - start) / 1000000 ))" ms
 row "four-point experiment: goals reached" "$reached" "of 4"
+[ "$reached" -eq 4 ] || fail "four-point experiment: only $reached of 4 goals reached"
 # The runner logs "scenario ..." when it starts the first goal and one line per goal result.
 goals_ms=$(sed 's/\x1b\[[0-9;]*m//g' "$out/bench_four_points.log" | /usr/bin/python3 -c '
 import re, sys

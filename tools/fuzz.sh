@@ -6,12 +6,20 @@
 #
 #   tools/fuzz.sh [results_dir]        short run (FUZZ_SECONDS, default 10 s per target)
 #   FUZZ_SECONDS=3600 tools/fuzz.sh    long run (an hour per target)
+#   tools/fuzz.sh --list               the names of the targets, one a line (what the test
+#                                      runner expects a result of)
 #
 # Writes one JUnit XML file (fuzz_<target>.xml, one test case) per target into results_dir
 # (default build/fuzz/results); a crash, a failed property (abort), a sanitizer report or a build
-# error fails the case, and the script exits non-zero. Corpora are kept in build/fuzz/corpus/<target>
+# error fails the case, and the script exits non-zero; so does a missing compiler (every target's
+# case fails, naming it). Corpora are kept in build/fuzz/corpus/<target>
 # (git-ignored), crash inputs in build/fuzz/artifacts/. Needs clang and libclang-rt-14-dev.
 set -uo pipefail
+targets=(fuzz_model fuzz_law)
+if [ "${1:-}" = "--list" ]; then
+  printf '%s\n' "${targets[@]}"
+  exit 0
+fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 results="${1:-$root/build/fuzz/results}"
 seconds="${FUZZ_SECONDS:-10}"
@@ -28,28 +36,12 @@ sim_core=("$root/diffbot_sim/src/diff_drive_model.cpp" "$root/diffbot_sim/src/mo
 control_core=("$root/diffbot_control/src/controller_params.cpp" "$root/diffbot_control/src/goal_check.cpp"
   "$root/diffbot_control/src/posture_law.cpp")
 
-xml_escape() { sed -e 's/&/\&amp;/g' -e 's/</\&lt;/g' -e 's/>/\&gt;/g' -e 's/"/\&quot;/g'; }
-
 # write_junit <target> <seconds taken> <failure message or empty> <log file>
 write_junit() {
-  local name="$1" time="$2" failure="$3" log="$4" out="$results/fuzz_$1.xml"
-  local failures=0
-  [ -z "$failure" ] || failures=1
-  {
-    echo '<?xml version="1.0" encoding="UTF-8"?>'
-    echo "<testsuite name=\"fuzz\" tests=\"1\" failures=\"$failures\" errors=\"0\" time=\"$time\">"
-    echo "  <testcase classname=\"fuzz.$name\" name=\"$name\" time=\"$time\">"
-    if [ -n "$failure" ]; then
-      echo "    <failure message=\"$(printf '%s' "$failure" | xml_escape)\">"
-      tail -n 60 "$log" | xml_escape
-      echo "    </failure>"
-    fi
-    echo "    <system-out>"
-    grep -E '^(#[0-9]+ +DONE|Done [0-9]+ runs)' "$log" | xml_escape
-    echo "    </system-out>"
-    echo "  </testcase>"
-    echo "</testsuite>"
-  } >"$out"
+  local state=passed details
+  [ -z "$3" ] || state=failed
+  details="$(grep -E '^(#[0-9]+ +DONE|Done [0-9]+ runs)' "$4" 2>/dev/null)"
+  /usr/bin/python3 "$root/tools/junit.py" "$results/fuzz_$1.xml" fuzz "$1" "$state" "$2" "$3" "$4" "$details"
 }
 
 status=0
@@ -84,7 +76,20 @@ run_target() {
   fi
 }
 
-command -v "$cxx" >/dev/null 2>&1 || { echo "fuzz: $cxx not found (apt-get install clang libclang-rt-14-dev)"; exit 1; }
-run_target fuzz_model "$root/diffbot_sim/fuzz/fuzz_model.cpp" "${sim_core[@]}"
-run_target fuzz_law "$root/diffbot_control/fuzz/fuzz_law.cpp" "${control_core[@]}" "$root/diffbot_sim/src/model_params.cpp"
+if ! command -v "$cxx" >/dev/null 2>&1; then
+  echo "fuzz: $cxx not found (apt-get install clang libclang-rt-14-dev)" | tee "$work/no_compiler.log"
+  for name in "${targets[@]}"; do
+    write_junit "$name" 0 "$cxx not found: the fuzz target was not built (apt-get install clang libclang-rt-14-dev)" \
+      "$work/no_compiler.log"
+  done
+  exit 1
+fi
+for name in "${targets[@]}"; do
+  case "$name" in
+    fuzz_model) run_target "$name" "$root/diffbot_sim/fuzz/fuzz_model.cpp" "${sim_core[@]}" ;;
+    fuzz_law) run_target "$name" "$root/diffbot_control/fuzz/fuzz_law.cpp" "${control_core[@]}" \
+      "$root/diffbot_sim/src/model_params.cpp" ;;
+    *) write_junit "$name" 0 "tools/fuzz.sh lists $name but knows no sources for it" ""; status=1 ;;
+  esac
+done
 exit "$status"

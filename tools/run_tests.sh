@@ -1,71 +1,111 @@
 #!/usr/bin/env bash
 # Runs every test of the workspace (built by tools/setup.sh): catkin_lint, the gtests and the
-# rostests, then prints "N passed, N failed" counted from the JUnit XML results.
+# rostests, the summariser's own tests, the fuzz targets, the bench smoke run and the two-host
+# cases. The last line is "N passed, N failed, N skipped", counted by tools/summarize_results.py
+# from the JUnit XML results, after the skipped cases (with their reasons) and the failures.
+#
+# Every registered test must leave a result, or the run fails naming it: the expected set is
+# what catkin registered (the build's CTestTestfile.cmake files) plus what the scripts list
+# (tools/fuzz.sh --list, tools/two_host_test.sh --list) plus the cases this script writes itself.
+# A test build that fails is a failed case naming the files the compiler rejected; the tests
+# that did build still run. Exit code: 0 when every expected result is there and nothing failed.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
 # and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
 export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
-results="$ws/build/test_results"
+build="$ws/build"
+results="$build/test_results"
+expect="$ws/expected_results.txt"
 # shellcheck disable=SC1091
 set +u; source "$ws/devel/setup.bash"; set -u
 rm -rf "$results"
-mkdir -p "$results/lint"
+mkdir -p "$results"
+: >"$expect"
 
-# catkin_lint, recorded as one JUnit test case so it counts with the rest.
-lint_log="$results/lint/catkin_lint.log"
-catkin_lint -W2 --strict --explain "$root"/diffbot_* >"$lint_log" 2>&1
-lint_rc=$?
-/usr/bin/python3 - "$lint_log" "$lint_rc" "$results/lint/catkin_lint.xml" <<'PY'
-import sys
-from xml.sax.saxutils import escape
-log, rc, out = open(sys.argv[1]).read(), int(sys.argv[2]), sys.argv[3]
-body = '' if rc == 0 else f'<failure message="catkin_lint reported problems">{escape(log)}</failure>'
-open(out, 'w').write(f'<testsuite name="catkin_lint" tests="1"><testcase classname="catkin_lint" name="all_packages">{body}</testcase></testsuite>\n')
-PY
-[ "$lint_rc" -eq 0 ] && echo "catkin_lint: clean" || { echo "catkin_lint: problems"; cat "$lint_log"; }
+# junit <out.xml relative to results> <suite> <case> <passed|failed|skipped> <message> <log>:
+# one case written by tools/junit.py, and expected by the summary.
+junit() {
+  mkdir -p "$(dirname "$results/$1")"
+  /usr/bin/python3 "$root/tools/junit.py" "$results/$1" "$2" "$3" "$4" 0 "$5" "$6" ""
+  expect_result "$1" "$2 $3"
+}
+# expect_result <path relative to results>[#case] <label>
+expect_result() { printf '%s\t%s\n' "$1" "$2" >>"$expect"; }
 
-# gtests and rostests. Failures are read from the XML below, not from make's status.
-catkin_make -C "$ws" run_tests -j1 >"$ws/test.log" 2>&1
-echo "tests: log in $ws/test.log"
+# 1. catkin_lint, one case.
+lint_log="$ws/catkin_lint.log"
+if catkin_lint -W2 --strict --explain "$root"/diffbot_* >"$lint_log" 2>&1; then
+  junit lint/catkin_lint.xml catkin_lint all_packages passed "" ""
+  echo "catkin_lint: clean"
+else
+  junit lint/catkin_lint.xml catkin_lint all_packages failed "catkin_lint reported problems" "$lint_log"
+  echo "catkin_lint: problems"; cat "$lint_log"
+fi
 
-# A short run of each fuzz target (libFuzzer, ASan, UBSan); one JUnit case per target.
+# 2. The test executables. -k: what builds still runs; what does not is named here and has no
+#    result below, which the summary reports as well.
+build_log="$ws/tests_build.log"
+if make -C "$build" -k -j"$(nproc)" tests >"$build_log" 2>&1; then
+  echo "tests build: ok (log: $build_log)"
+else
+  # Compiler and linker errors name the file; the packages are symlinked into $ws/src.
+  files="$(grep -oE '^[^ :]+\.(c|cc|cpp|cxx|h|hpp):[0-9]+(:[0-9]+)?: (fatal )?error' "$build_log" |
+    cut -d: -f1 | sed "s|^$ws/src/||; s|^$root/||" | sort -u | paste -sd ' ' -)"
+  targets="$(grep -E '\*\*\* \[' "$build_log" | grep -oE 'CMakeFiles/[^/ ]+\.dir' |
+    sed 's|CMakeFiles/||; s|\.dir$||' | grep -vx tests | sort -u | paste -sd ' ' -)"
+  message="the tests' build failed${files:+ in $files}${targets:+ (targets: $targets)}"
+  echo "tests build: FAILED: $message (log: $build_log)"
+  junit build/tests_build.xml build tests failed "$message" "$build_log"
+fi
+
+# 3. gtests and rostests, one at a time (rostests start masters and time-critical nodes).
+#    Results are read from the XML below, not from make's status (a failing test fails make).
+make -C "$build" -k -j1 run_tests >"$ws/test.log" 2>&1
+echo "gtests and rostests: log in $ws/test.log"
+
+# 4. The summariser's own tests on synthetic result folders.
+summary_tests="tools/summarize_results.xml"
+mkdir -p "$results/tools"
+/usr/bin/python3 "$root/tools/test_summarize_results.py" --gtest_output=xml:"$results/$summary_tests" \
+  >"$ws/summarize_tests.log" 2>&1
+expect_result "$summary_tests" "tools/test_summarize_results.py"
+echo "summariser tests: log in $ws/summarize_tests.log"
+
+# 5. A short run of each fuzz target (libFuzzer, ASan, UBSan); one case per target.
+while read -r target; do
+  expect_result "fuzz/fuzz_$target.xml" "fuzz target $target"
+done < <("$root/tools/fuzz.sh" --list)
 FUZZ_SECONDS="${FUZZ_SECONDS:-10}" "$root/tools/fuzz.sh" "$results/fuzz" >"$ws/fuzz.log" 2>&1
 echo "fuzz: log in $ws/fuzz.log"
 
-# Benchmarks are not timed tests: a short smoke run must complete and emit its whole table.
-bench_log="$results/bench/bench_smoke.log"
-mkdir -p "$results/bench"
-BENCH_RESULTS="$ws/bench_smoke" "$root/tools/bench.sh" --smoke >"$bench_log" 2>&1
-bench_rc=$?
-/usr/bin/python3 - "$bench_log" "$bench_rc" "$results/bench/bench_smoke.xml" <<'PY'
-import sys
-from xml.sax.saxutils import escape
-log, rc, out = open(sys.argv[1]).read(), int(sys.argv[2]), sys.argv[3]
-body = '' if rc == 0 else f'<failure message="tools/bench.sh --smoke failed">{escape(log)}</failure>'
-open(out, 'w').write(f'<testsuite name="bench" tests="1"><testcase classname="bench" name="smoke">{body}</testcase></testsuite>\n')
-PY
-echo "bench smoke: $([ $bench_rc -eq 0 ] && echo ok || echo FAILED), log in $bench_log"
+# 6. Benchmarks are not timed tests: the smoke run proves every measurement works and is sane.
+bench_log="$ws/bench_smoke.log"
+if BENCH_RESULTS="$ws/bench_smoke" "$root/tools/bench.sh" --smoke >"$bench_log" 2>&1; then
+  junit bench/bench_smoke.xml bench smoke passed "" ""
+  echo "bench smoke: ok, log in $bench_log"
+else
+  junit bench/bench_smoke.xml bench smoke failed "tools/bench.sh --smoke failed: $(grep -m1 'bench: FAILED' "$bench_log")" \
+    "$bench_log"
+  echo "bench smoke: FAILED, log in $bench_log"
+fi
 
-# The four-point experiment on two hosts (network namespaces, one master): three JUnit cases that
-# the script writes itself (all skipped where no namespaces can be made; b and c where neither
-# kernel netem nor the user-space relay can be had). Should it end without writing them, one
-# failed case records that.
-two_host_log="$results/two_host/two_host.log"
+# 7. The four-point experiment on two hosts (network namespaces, one master); the script writes
+#    its cases itself (skipped with their reason where no namespace or impairment can be had).
+two_host_log="$ws/two_host.log"
+two_host_xml="two_host/two_host.xml"
+while read -r case_name; do
+  expect_result "$two_host_xml#$case_name" "two-host case $case_name"
+done < <("$root/tools/two_host_test.sh" --list)
 mkdir -p "$results/two_host"
-"$root/tools/two_host_test.sh" "$results/two_host/two_host.xml" "$ws/two_host" >"$two_host_log" 2>&1
+"$root/tools/two_host_test.sh" "$results/$two_host_xml" "$ws/two_host" >"$two_host_log" 2>&1
 two_host_rc=$?
-if [ ! -s "$results/two_host/two_host.xml" ]; then
-  /usr/bin/python3 - "$two_host_log" "$two_host_rc" "$results/two_host/two_host.xml" <<'PY'
-import re, sys
-from xml.sax.saxutils import escape
-log, rc, out = open(sys.argv[1], errors='replace').read(), int(sys.argv[2]), sys.argv[3]
-log = re.sub('[\x00-\x08\x0b\x0c\x0e-\x1f]', '', log)
-body = f'<failure message="tools/two_host_test.sh ended with status {rc} and wrote no results">{escape(log)}</failure>'
-open(out, 'w').write(f'<testsuite name="two_host" tests="1"><testcase classname="two_host" name="script">{body}</testcase></testsuite>\n')
-PY
+if [ ! -s "$results/$two_host_xml" ]; then
+  junit two_host/two_host_script.xml two_host script failed \
+    "tools/two_host_test.sh ended with status $two_host_rc and wrote no results" "$two_host_log"
 fi
 grep -E '^two_host: [abc]_[a-z_]+ +(passed|failed|skipped) ' "$two_host_log" || echo "two_host: no result"
 echo "two hosts: log in $two_host_log"
-/usr/bin/python3 "$root/tools/summarize_results.py" "$results"
+
+/usr/bin/python3 "$root/tools/summarize_results.py" "$results" --ctest "$build" --expect "$expect"

@@ -2,6 +2,7 @@
 # The four-point experiment with its nodes on two hosts and one master (issue 6, item 4).
 #
 #   tools/two_host_test.sh <junit.xml> [work_dir]
+#   tools/two_host_test.sh --list      the case names, one a line (what the test runner expects)
 #
 # Two network namespaces on this machine act as the hosts, joined by a veth pair (for b and c,
 # where netem is missing, by the user-space relay below instead):
@@ -49,6 +50,11 @@
 # also on failure.
 # Exit code: 0 unless a case failed; 2 on a usage error.
 set -uo pipefail
+cases=(a_lockstep b_lockstep_netem c_paced_netem)
+if [ "${1:-}" = "--list" ]; then
+  printf '%s\n' "${cases[@]}"
+  exit 0
+fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy.
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:$PATH"
@@ -104,7 +110,6 @@ if [[ $netem_opts =~ ^delay\ ([0-9]+(\.[0-9]+)?)ms\ loss\ ([0-9]+(\.[0-9]+)?)%$ 
 fi
 case_timeout="${TWO_HOST_CASE_TIMEOUT:-120}"
 kill_grace=10    # [s] between SIGINT and SIGKILL when stopping a case
-cases=(a_lockstep b_lockstep_netem c_paced_netem)
 declare -A status message seconds tailfile details
 
 log() { echo "two_host: $*"; }
@@ -170,36 +175,7 @@ write_junit() {
     args+=("$c" "${status[$c]:-failed}" "${seconds[$c]:-0}" "${message[$c]:-not run}" "${tailfile[$c]:-}"
       "${details[$c]:-}")
   done
-  /usr/bin/python3 - "$junit" "${args[@]}" <<'PY'
-import re, sys
-from xml.sax.saxutils import escape, quoteattr
-out, rest = sys.argv[1], sys.argv[2:]
-# roslaunch colours its output: XML 1.0 allows no control characters but tab and newlines
-bad = re.compile('[\x00-\x08\x0b\x0c\x0e-\x1f]')
-cases, failures, skipped = [], 0, 0
-for i in range(0, len(rest), 6):
-    name, state, secs, msg, tail, details = rest[i:i + 6]
-    msg = bad.sub('', msg)
-    if state == 'passed':
-        body = ''
-    elif state == 'skipped':
-        skipped += 1
-        body = f'<skipped message={quoteattr(msg)}/>'
-    else:
-        failures += 1
-        text = msg
-        if tail:
-            try:
-                text += '\n' + open(tail, errors='replace').read()
-            except OSError:
-                pass
-        body = f'<failure message={quoteattr(msg)}>{escape(bad.sub("", text))}</failure>'
-    if details:  # the impairment used, the measured link, the relay's counters
-        body += f'<system-out>{escape(bad.sub("", details))}</system-out>'
-    cases.append(f'<testcase classname="two_host" name="{name}" time="{secs}">{body}</testcase>')
-open(out, 'w').write(f'<testsuite name="two_host" tests="{len(cases)}" failures="{failures}" '
-                     f'skipped="{skipped}">' + ''.join(cases) + '</testsuite>\n')
-PY
+  /usr/bin/python3 "$root/tools/junit.py" "$junit" two_host "${args[@]}"
 }
 
 finish() {
