@@ -8,6 +8,7 @@ add_compile_options(-Wall -Wextra)
 find_package(catkin REQUIRED COMPONENTS
   actionlib
   actionlib_msgs
+  diagnostic_msgs
   diffbot_msgs
   diffbot_sim
   geometry_msgs
@@ -28,6 +29,7 @@ pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 catkin_package(CATKIN_DEPENDS
   actionlib
   actionlib_msgs
+  diagnostic_msgs
   diffbot_msgs
   diffbot_sim
   geometry_msgs
@@ -121,13 +123,17 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(lockstep_repeat_test test/lockstep_repeat.test test/lockstep_repeat_test.cpp)
   target_link_libraries(lockstep_repeat_test ${catkin_LIBRARIES})
   add_dependencies(lockstep_repeat_test scenario_runner ${catkin_EXPORTED_TARGETS})
+  # Lockstep under a stalled controller (SIGSTOP for 3 s in goal A, and during start-up): the
+  # CSVs are byte-identical to an undisturbed run's.
+  add_rostest_gtest(lockstep_stall_test test/lockstep_stall_goal.test test/lockstep_stall_test.cpp)
+  target_link_libraries(lockstep_stall_test ${catkin_LIBRARIES})
+  add_dependencies(lockstep_stall_test scenario_runner ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/lockstep_stall_startup.test DEPENDENCIES lockstep_stall_test)
   # ==== end section: scenario tests ==============================================
 
   # ==== section: reliability tests (owner: reliability) ==========================
   # The controller alone, the test as its simulator: odometry stops and returns; the controller's
   # /diagnostics turn ERROR, controller_state ODOM_TIMEOUT, wheel_cmd zero, then it recovers.
-  # diagnostic_msgs comes with diffbot_sim's diagnostic_updater (not named here: diffbot_bringup's
-  # package.xml is not ours to change).
   add_rostest_gtest(reliability_odom_loss_test test/reliability_odom_loss.test test/reliability_odom_loss_test.cpp)
   target_link_libraries(reliability_odom_loss_test ${catkin_LIBRARIES})
   add_dependencies(reliability_odom_loss_test ${catkin_EXPORTED_TARGETS})
@@ -141,6 +147,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(reliability_faults_test test/reliability_faults.test test/reliability_faults_test.cpp)
   target_link_libraries(reliability_faults_test ${catkin_LIBRARIES})
   add_dependencies(reliability_faults_test ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/reliability_faults_lockstep.test DEPENDENCIES reliability_faults_test)
   # ==== end section: reliability tests ===========================================
 
   # ==== section: fleet tests (owner: fleet) ======================================

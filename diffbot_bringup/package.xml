@@ -9,6 +9,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>diffbot_msgs</depend>
   <depend>diffbot_sim</depend>
   <depend>geometry_msgs</depend>

@@ -65,6 +65,10 @@ void trimHistory(Map& by_stamp)
 /// lost the last half second of wheel commands of a goal.
 constexpr uint32_t kQueueSize = 50000;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// The key of the simulator's per-robot "lockstep" diagnostic that names the robot's wheel_cmd.
+const char* const kLockstepDiagnosticKey = "wheel_cmd";
+/// Subscriber queue of /diagnostics (only the latest state matters) [messages].
+constexpr uint32_t kDiagnosticsQueue = 10;
 
 }  // namespace
 
@@ -97,6 +101,7 @@ bool ScenarioRunner::readParameters()
   shared.readDouble("wheel_radius", wheel_radius_);
   shared.readDouble("wheel_separation", wheel_separation_);
   shared.readDouble("realtime_factor", realtime_factor_, 1.0);
+  shared.readBool("lockstep", lockstep_, false);
   if (shared.ok() && (wheel_radius_ <= 0.0 || wheel_separation_ <= 0.0 || realtime_factor_ < 0.0))
   {
     shared.fail("parameters '" + nh_.resolveName("wheel_radius") + "', '" + nh_.resolveName("wheel_separation") +
@@ -184,7 +189,32 @@ bool ScenarioRunner::waitForInterfaces()
   {
     return ros::ok() && fail("no controller state on " + state_sub_.getTopic() + " (posture_controller_node)");
   }
+  // Lockstep: the first goal goes to a settled system. Until the simulator's connection to the
+  // controller's wheel_cmd is up it runs on without waiting for the commands, and a goal whose
+  // first ticks fell in that window would start late, at rest, and end differently.
+  if (lockstep_ && !spinUntil([this] { return in_step_; }, kStartupTimeout))
+  {
+    return ros::ok() && fail("the simulator does not report " + nh_.resolveName("wheel_cmd") +
+                             " in lockstep (its \"lockstep\" diagnostic" +
+                             (lockstep_status_.empty() ? " never came" : ": " + lockstep_status_) + ")");
+  }
   return true;
+}
+
+void ScenarioRunner::diagnosticsCallback(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
+{
+  const std::string topic = nh_.resolveName("wheel_cmd");
+  for (const auto& status : msg->status)
+  {
+    for (const auto& value : status.values)
+    {
+      if (value.key == kLockstepDiagnosticKey && value.value == topic)
+      {
+        in_step_ = status.level == diagnostic_msgs::DiagnosticStatus::OK;
+        lockstep_status_ = status.message;
+      }
+    }
+  }
 }
 
 bool ScenarioRunner::atStartAtRest(const nav_msgs::Odometry& odom) const
@@ -454,6 +484,10 @@ int ScenarioRunner::run()
   wheel_cmd_sub_ = nh_.subscribe("wheel_cmd", kQueueSize, &ScenarioRunner::wheelCmdCallback, this);
   state_sub_ = nh_.subscribe("controller_state", kQueueSize, &ScenarioRunner::controllerStateCallback, this);
   joint_sub_ = nh_.subscribe("joint_states", kQueueSize, &ScenarioRunner::jointStatesCallback, this);
+  if (lockstep_)
+  {
+    diagnostics_sub_ = nh_.subscribe("/diagnostics", kDiagnosticsQueue, &ScenarioRunner::diagnosticsCallback, this);
+  }
   set_pose_client_ = nh_.serviceClient<diffbot_msgs::SetPose>("set_pose");
   action_ = std::make_unique<actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>>(nh_, "go_to_pose", false);
   ROS_INFO_STREAM("scenario_runner: scenario " << scenario_.name << " (" << scenario_path_ << "), "

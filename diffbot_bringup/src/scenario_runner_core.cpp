@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -21,7 +22,7 @@ namespace
 {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-/// Largest printed length of one number with kNumberFormat, sign and exponent included [chars].
+/// Longest shortest-round-trip text of a double, sign and exponent included, with room [chars].
 constexpr size_t kNumberBufferSize = 32;
 
 /// Reads a required finite number `key` of a map node; returns an error line or empty.
@@ -296,9 +297,11 @@ std::string formatNumber(double value)
   {
     return value > 0.0 ? "inf" : "-inf";
   }
+  // The shortest text that reads back as the same double: CSVs of two runs are byte-identical
+  // exactly when their numbers are bit-identical.
   char buffer[kNumberBufferSize];
-  std::snprintf(buffer, sizeof(buffer), kNumberFormat, value);
-  return buffer;
+  const std::to_chars_result result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
 }
 
 std::string formatSampleRow(const Sample& s)

@@ -273,11 +273,13 @@ TEST(WheelSpeeds, jointStatesByStampElseInverseOfEq4)
 TEST(Csv, numbersHaveFullPrecision)
 {
   EXPECT_EQ(formatNumber(0.1), "0.1");
-  EXPECT_EQ(formatNumber(-1.23456789012), "-1.23456789");
+  EXPECT_EQ(formatNumber(-1.23456789012), "-1.23456789012");
+  EXPECT_EQ(formatNumber(0.1 + 0.2), "0.30000000000000004");  // every bit, not 9 digits
   EXPECT_EQ(formatNumber(1e-7), "1e-07");
   EXPECT_EQ(formatNumber(std::nan("")), "nan");
   EXPECT_EQ(formatNumber(-HUGE_VAL), "-inf");
-  EXPECT_NEAR(std::stod(formatNumber(M_PI)), M_PI, 1e-8);
+  EXPECT_EQ(std::stod(formatNumber(M_PI)), M_PI);
+  EXPECT_EQ(std::stod(formatNumber(std::nextafter(M_PI, 4.0))), std::nextafter(M_PI, 4.0));
 }
 
 TEST(Csv, goalFileHasTheDocumentedHeaderAndOneRowPerSample)

@@ -109,7 +109,9 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   // Every member a callback touches is set before the first subscription: in a nodelet the
   // manager's threads may run callbacks while this constructor is still going.
   control_period_ns_ = params_.controlPeriodNs();
-  wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize);
+  // Latched in lockstep: a simulator whose connection comes up after this tick's command was sent
+  // (it waits at that tick) still gets it; its stamp tells a stale one apart.
+  wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize, params_.lockstep);
   state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize);
 
   // dynamic_reconfigure starts from the YAML values, not from the .cfg defaults.
@@ -487,39 +489,44 @@ void PostureController::statusDiagnostics(diagnostic_updater::DiagnosticStatusWr
 
 void PostureController::timerTick(const ros::Time& now)
 {
-  if (params_.lockstep && have_odom_)
+  if (!params_.lockstep)
   {
-    // Lockstep ticks are driven by the odometry stamped at them (odomCallback). The clock only
-    // reports odometry that is overdue, and neither commands nor takes the tick: the simulator
-    // waits for this tick's command, and either it has stopped or the odometry stamped at the
-    // tick is still in flight. A zero command stamped with the tick would stand in for the real
-    // one, and a tick taken here would make the controller skip that odometry when it comes; the
-    // simulator's lockstep_timeout and watchdog stop the robot if commands stay away.
-    if (last_tick_ < now && (now - odom_stamp_).toSec() > params_.odom_timeout)
-    {
-      reportOverdueOdometry(now);
-    }
+    controlStep(now);
     return;
   }
-  controlStep(now);
+  // Lockstep ticks are driven by the odometry stamped at them (odomCallback). The clock only
+  // reports odometry that is missing or overdue, and neither commands nor takes the tick: the
+  // simulator waits for this tick's command, and the odometry stamped at the tick is still in
+  // flight (or the simulator has stopped). A zero command stamped with the tick would stand in for
+  // the real one, and a tick taken here would make the controller skip that odometry when it comes,
+  // and the simulator wait for its command for ever.
+  if (!have_odom_)
+  {
+    reportMissingOdometry(now, "no odometry yet on " + odom_sub_.getTopic() +
+                                   ": lockstep, the first odometry stamped at a tick drives the first tick");
+  }
+  else if (last_tick_ < now && (now - odom_stamp_).toSec() > params_.odom_timeout)
+  {
+    std::ostringstream text;
+    text << "odometry on " << odom_sub_.getTopic() << " is " << (now - odom_stamp_).toSec()
+         << " s behind the clock (odom_timeout " << params_.odom_timeout
+         << " s): lockstep, waiting for it without commanding";
+    reportMissingOdometry(now, text.str());
+  }
 }
 
-void PostureController::reportOverdueOdometry(const ros::Time& now)
+void PostureController::reportMissingOdometry(const ros::Time& now, const std::string& text)
 {
-  std::ostringstream text;
-  text << "odometry on " << odom_sub_.getTopic() << " is " << (now - odom_stamp_).toSec()
-       << " s behind the clock (odom_timeout " << params_.odom_timeout
-       << " s): lockstep, waiting for it without commanding";
-  if (!odom_stale_)
+  if (!odom_stale_ && have_odom_)
   {
-    ROS_WARN("%s", text.str().c_str());
+    ROS_WARN("%s", text.c_str());
     odom_stale_ = true;
   }
   diffbot_msgs::ControllerState state;
   state.header.stamp = now;
   state.header.frame_id = odomFrame();
   state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
-  state.message = text.str();
+  state.message = text;
   publishState(state);
   diagnostics_.update();
 }

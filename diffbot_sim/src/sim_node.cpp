@@ -20,6 +20,9 @@ constexpr double kWarnPeriod = 2.0;     ///< throttle period of repeated warning
 constexpr double kMaxLagPeriods = 10.0;
 constexpr double kClockEpsilon = 1e-9;  ///< tolerance of clock comparisons in follower mode [s]
 constexpr double kLockstepPoll = 0.001; ///< longest block of one callback wait [s, wall]
+/// While a lockstep wait lasts beyond lockstep_timeout, the diagnostics are published this often
+/// (simulated time stands still then, and the updater's own period is in simulated time) [s, wall].
+constexpr double kStallReportPeriod = 1.0;
 }  // namespace
 
 SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
@@ -82,7 +85,9 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
   tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>("/tf", kOutputQueue);
   if (publish_clock_)
   {
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", kOutputQueue);
+    // Latched in lockstep: a node that connects while the simulator waits at a tick still learns
+    // that tick's time (nothing else would be published until its command came).
+    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", kOutputQueue, settings.lockstep);
   }
 
   ROS_INFO("diffbot_sim: r=%.4f m, L=%.4f m, m=%.3f kg, J=%.3g kg m^2, acceleration bound 2F_max/m %.2f m/s^2 "
@@ -122,24 +127,43 @@ void SimNode::publish()
 void SimNode::waitForLockstepCommands()
 {
   const ros::Time tick = simStamp();
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(settings().lockstep_timeout);
+  const ros::WallTime begin = ros::WallTime::now();
   for (const auto& robot : robots_)
   {
     robot->beginLockstepWait(tick);
   }
   for (const auto& robot : robots_)
   {
-    // A robot without a commander is not waited for (its watchdog keeps it at rest).
+    // Simulated time does not pass this tick without the robot's command for it, however late it
+    // comes: a late command is waited for, and a commander that hangs with its connection open
+    // freezes the simulation (the safe state; lockstep:=false is the mode for liveness). A robot
+    // without a connected commander (none yet, or its process has gone and closed the connection)
+    // is not waited for: the watchdog keeps it at rest.
+    ros::WallTime next_report = begin + ros::WallDuration(settings().lockstep_timeout);
+    bool stalled = false;
     while (running() && !robot->commandedFor(tick))
     {
-      if (ros::WallTime::now() > deadline)
+      const ros::WallTime now = ros::WallTime::now();
+      if (now >= next_report)
       {
-        ROS_WARN_THROTTLE(kWarnPeriod, "diffbot_sim: lockstep: no %s stamped %.3f s within %.3f s (wall); "
-                          "going on, the watchdog stops the robot if commands stay away",
-                          robot->wheelCommandTopic().c_str(), tick.toSec(), settings().lockstep_timeout);
-        return;
+        if (!stalled)
+        {
+          ROS_WARN("diffbot_sim: lockstep: no %s stamped %.3f s for %.3f s (wall); simulated time waits for it",
+                   robot->wheelCommandTopic().c_str(), tick.toSec(), (now - begin).toSec());
+          robot->setLockstepStall(begin);
+          stalled = true;
+        }
+        diagnostics_.force_update();
+        next_report = now + ros::WallDuration(kStallReportPeriod);
       }
       queue_.callAvailable(ros::WallDuration(kLockstepPoll));
+    }
+    if (stalled)
+    {
+      ROS_INFO("diffbot_sim: lockstep: %s stamped %.3f s arrived after %.3f s (wall); going on",
+               robot->wheelCommandTopic().c_str(), tick.toSec(), (ros::WallTime::now() - begin).toSec());
+      robot->setLockstepStall(ros::WallTime());
+      diagnostics_.force_update();
     }
   }
 }

@@ -37,7 +37,9 @@ SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSetti
                                ros::TransportHints().tcpNoDelay());
   reset_srv_ = nh_.advertiseService("reset", &SimRobot::resetService, this);
   set_pose_srv_ = nh_.advertiseService("set_pose", &SimRobot::setPoseService, this);
-  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", kOutputQueue);
+  // Latched in lockstep: a controller whose odom connection comes up while the simulator waits at
+  // a tick gets that tick's odometry, computes the command and the simulation goes on.
+  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", kOutputQueue, settings.lockstep);
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", kOutputQueue);
 
   const std::string diagnostic_prefix = names_.label.empty() ? "" : names_.label + " ";
@@ -46,6 +48,10 @@ SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSetti
       diagnostic_prefix + "odom", diagnostics,
       diagnostic_updater::FrequencyStatusParam(&expected_odom_rate_, &expected_odom_rate_, kRateTolerance));
   diagnostics.add(diagnostic_prefix + "wheel command", this, &SimRobot::commandDiagnostics);
+  if (settings.lockstep)
+  {
+    diagnostics.add(diagnostic_prefix + "lockstep", this, &SimRobot::lockstepDiagnostics);
+  }
 }
 
 void SimRobot::wheelCommandCallback(const ros::MessageEvent<const diffbot_msgs::WheelVelocities>& event)
@@ -142,6 +148,32 @@ void SimRobot::advancePeriod()
              simulator_.settings().command_timeout);
   }
   watchdog_was_active_ = active;
+}
+
+void SimRobot::lockstepDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  const uint32_t publishers = wheel_cmd_sub_.getNumPublishers();
+  if (!lockstep_stall_since_.isZero())
+  {
+    const double waited = (ros::WallTime::now() - lockstep_stall_since_).toSec();
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                    "waiting %.1f s (wall) for %s stamped %.3f s: simulated time stands still", waited,
+                    wheelCommandTopic().c_str(), lockstep_tick_.toSec());
+    status.add("waiting since [s, wall]", lockstep_stall_since_.toSec());
+  }
+  else if (publishers == 0)
+  {
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                    "no commander on %s: not waited for, the watchdog keeps the robot at rest",
+                    wheelCommandTopic().c_str());
+  }
+  else
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "in step with its commander");
+  }
+  status.add("wheel_cmd", wheelCommandTopic());
+  status.add("publishers", publishers);
+  status.add("tick [s]", lockstep_tick_.toSec());
 }
 
 bool SimRobot::commandedFor(const ros::Time& tick) const

@@ -19,8 +19,6 @@ constexpr const char* kSummaryCsvHeader =
     "goal,goal_x,goal_y,goal_yaw,reached,time_to_reach,position_error,yaw_error,path_length,min_v";
 /// \brief File name of the summary inside results_dir.
 constexpr const char* kSummaryFileName = "summary.csv";
-/// \brief printf format of every number in the CSV files: full double precision.
-constexpr const char* kNumberFormat = "%.9g";
 
 /// \brief A planar pose in the odom frame.
 struct Pose2D
@@ -145,7 +143,7 @@ struct GoalSummary
 GoalSummary summarize(const ScenarioGoal& goal, const std::vector<Sample>& samples, bool reached,
                       double time_to_reach);
 
-/// \brief Formats a number with kNumberFormat ("nan", "inf" for non-finite values).
+/// \brief Formats a number as the shortest text that reads back as the same double ("nan", "inf" for non-finite values).
 std::string formatNumber(double value);
 
 /// \brief CSV row of a sample, without the newline.

@@ -4,6 +4,7 @@
 // controller's go_to_pose action, from the same start pose, and writes the results.
 
 #include <actionlib/client/simple_action_client.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/GoToPoseAction.h>
 #include <diffbot_msgs/WheelVelocities.h>
@@ -138,6 +139,8 @@ private:
   void wheelCmdCallback(const diffbot_msgs::WheelVelocities::ConstPtr& msg);
   void controllerStateCallback(const diffbot_msgs::ControllerState::ConstPtr& msg);
   void jointStatesCallback(const sensor_msgs::JointState::ConstPtr& msg);
+  /// Lockstep: notes whether the simulator reports this robot in step with its commander.
+  void diagnosticsCallback(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg);
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
@@ -147,12 +150,17 @@ private:
   double wheel_radius_ = 0.0;      ///< r [m]
   double wheel_separation_ = 0.0;  ///< L [m]
   double realtime_factor_ = 1.0;   ///< simulated s per wall s [-]
+  bool lockstep_ = false;          ///< the simulator waits for the controller at every tick
+  /// Lockstep: the simulator's "lockstep" diagnostic for this robot's wheel_cmd was last OK.
+  bool in_step_ = false;
+  std::string lockstep_status_;    ///< the last such diagnostic's message, for errors
   Scenario scenario_;
 
   ros::Subscriber odom_sub_;
   ros::Subscriber wheel_cmd_sub_;
   ros::Subscriber state_sub_;
   ros::Subscriber joint_sub_;
+  ros::Subscriber diagnostics_sub_;
   ros::ServiceClient set_pose_client_;
   std::unique_ptr<actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>> action_;
 

@@ -133,8 +133,9 @@ private:
   bool isControlTick(const ros::Time& stamp) const;
   /// Errors, law, wheel_cmd, controller_state and action feedback of one control tick.
   void publishControl(const ros::Time& now);
-  /// Lockstep, odometry overdue on the clock: ODOM_TIMEOUT state, no command, the tick not taken.
-  void reportOverdueOdometry(const ros::Time& now);
+  /// Lockstep, odometry missing or overdue on the clock: ODOM_TIMEOUT state with `text`, no
+  /// command, the tick not taken (a warning when odometry that came before is overdue).
+  void reportMissingOdometry(const ros::Time& now, const std::string& text);
   /// Publishes controller_state and keeps its status and message for the diagnostics.
   void publishState(const diffbot_msgs::ControllerState& state);
   /// Diagnostic task: the controller status (ERROR on ODOM_TIMEOUT) and the odometry age.

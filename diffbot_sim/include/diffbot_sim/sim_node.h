@@ -27,8 +27,10 @@ namespace diffbot_sim
  *
  * The node is the clock: it stamps everything with its own simulated time and publishes /clock.
  * In lockstep it stops at every control period until every commanded robot's wheel_cmd stamped
- * with that period's time has arrived (or lockstep_timeout passes), so a closed-loop run is the
- * same at any speed. With ~publish_clock false it is a follower: it does not publish /clock but
+ * with that period's time has arrived, however late, so a closed-loop run is the same at any speed
+ * and under any delay or loss; a wait longer than lockstep_timeout is reported (one warning and a
+ * diagnostics ERROR per robot), not ended. A robot whose wheel_cmd has no connected publisher is
+ * not waited for (its watchdog keeps it at rest). With ~publish_clock false it is a follower: it does not publish /clock but
  * steps whenever the /clock of another simulator (the leader) has advanced by a period.
  *
  * The callbacks run on the node's own callback queue, served by run(), so the same class works in

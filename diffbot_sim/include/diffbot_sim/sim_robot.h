@@ -69,6 +69,12 @@ public:
    */
   void beginLockstepWait(const ros::Time& tick) { lockstep_tick_ = tick; }
 
+  /**
+   * \brief Lockstep: the wait for this robot's command has lasted beyond lockstep_timeout since
+   *        `since` (zero: it no longer does). The robot's "lockstep" diagnostic is an ERROR meanwhile.
+   */
+  void setLockstepStall(const ros::WallTime& since) { lockstep_stall_since_ = since; }
+
   /// \brief The robot's simulator (time, model state).
   const Simulator& simulator() const { return simulator_; }
 
@@ -83,6 +89,7 @@ private:
   bool resetService(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   bool setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response);
   void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void lockstepDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_;
   Simulator simulator_;
@@ -99,6 +106,7 @@ private:
   bool watchdog_was_active_ = true;
   ros::Time last_command_stamp_;  ///< header stamp of the last accepted wheel_cmd [sim time]
   ros::Time lockstep_tick_;       ///< tick of the current lockstep wait; zero outside lockstep [sim time]
+  ros::WallTime lockstep_stall_since_;  ///< start of a lockstep wait beyond lockstep_timeout, else zero [wall]
 
   double expected_odom_rate_ = 0.0;  ///< [Hz], referenced by odom_frequency_
   std::unique_ptr<diagnostic_updater::HeaderlessTopicDiagnostic> odom_frequency_;

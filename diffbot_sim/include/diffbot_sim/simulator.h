@@ -18,7 +18,7 @@ struct SimSettings
   double realtime_factor = 1.0;   ///< simulated seconds per wall second; 0 = as fast as possible [-]
   bool lockstep = false;          ///< wait for the controller's command at every control period
   double control_rate = 50.0;     ///< controller rate; the lockstep period is 1 / control_rate [Hz]
-  double lockstep_timeout = 1.0;  ///< longest wait for a lockstep command before going on [s, wall]
+  double lockstep_timeout = 1.0;  ///< a lockstep wait longer than this is reported, and goes on [s, wall]
 
   /**
    * \brief Checks the settings: rates finite and > 0, physics_rate an integer multiple of odom_rate,

@@ -1,0 +1,170 @@
+#pragma once
+
+// Running four_points.launch as a roslaunch of its own (its own master on a free port, its own
+// results directory) and comparing the result files of two runs byte for byte: shared by the
+// repeatability and the lockstep stall rostests. The runner writes every number as the shortest
+// text that reads back as the same double, so byte-identical files mean bit-identical results.
+
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+namespace diffbot_test
+{
+
+/// Grace after a run's wall deadline between SIGTERM and SIGKILL of its roslaunch [s, wall].
+constexpr int kRunKillGrace = 10;
+
+/// A TCP port nobody listens on right now (the kernel's choice for port 0), or 0 on failure.
+inline int freePort()
+{
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0)
+  {
+    return 0;
+  }
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  address.sin_port = 0;
+  socklen_t length = sizeof(address);
+  int port = 0;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0)
+  {
+    port = ntohs(address.sin_port);
+  }
+  ::close(fd);
+  return port;
+}
+
+/// The whole content of a file ("" when it cannot be read).
+inline std::string readFile(const std::filesystem::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// Names of the result files (goal_*.csv and summary.csv) of a directory, sorted.
+inline std::vector<std::string> resultFiles(const std::filesystem::path& directory)
+{
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, ec))
+  {
+    const std::string name = entry.path().filename().string();
+    const bool goal_csv = name.rfind("goal_", 0) == 0 && entry.path().extension() == ".csv";
+    if (goal_csv || name == "summary.csv")
+    {
+      names.push_back(name);
+    }
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// "" when equal, otherwise the first differing line of both texts with its number.
+inline std::string firstDifference(const std::string& a, const std::string& b)
+{
+  std::istringstream in_a(a);
+  std::istringstream in_b(b);
+  std::string line_a;
+  std::string line_b;
+  for (int line = 1;; ++line)
+  {
+    const bool more_a = static_cast<bool>(std::getline(in_a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(in_b, line_b));
+    if (!more_a && !more_b)
+    {
+      return a == b ? "" : "same lines, different bytes (line ends)";
+    }
+    if (more_a != more_b || line_a != line_b)
+    {
+      return "line " + std::to_string(line) + ":\n  first: " + (more_a ? line_a : "<end of file>") +
+             "\n  other: " + (more_b ? line_b : "<end of file>");
+    }
+  }
+}
+
+/**
+ * \brief Every difference between the result files of two directories, one line each (empty when
+ *        both hold the same files with the same bytes).
+ */
+inline std::vector<std::string> resultDifferences(const std::string& first, const std::string& other)
+{
+  std::vector<std::string> differences;
+  const std::vector<std::string> files = resultFiles(first);
+  if (resultFiles(other) != files)
+  {
+    differences.push_back("the result files of " + other + " are not those of " + first);
+  }
+  for (const std::string& name : files)
+  {
+    const std::string difference = firstDifference(readFile(first + "/" + name), readFile(other + "/" + name));
+    if (!difference.empty())
+    {
+      differences.push_back(name + " of " + other + " differs from " + first + ", first difference at " + difference);
+    }
+  }
+  return differences;
+}
+
+/// What a run of four_points.launch returned.
+struct RunResult
+{
+  bool completed = false;  ///< roslaunch exited by itself before the wall deadline
+  int status = -1;         ///< std::system's status
+};
+
+/**
+ * \brief Runs four_points.launch once in lockstep at full speed with its own master on a free
+ *        port, as a child process; blocks until it ends.
+ * \param ns robot namespace
+ * \param results_dir where the CSVs go
+ * \param log file that takes roslaunch's output
+ * \param timeout wall deadline of the whole roslaunch [s]
+ */
+inline RunResult runFourPoints(const std::string& ns, const std::string& results_dir, const std::string& log,
+                               double timeout)
+{
+  RunResult result;
+  std::error_code ec;
+  std::filesystem::create_directories(results_dir, ec);
+  const int port = freePort();
+  if (port == 0 || ec)
+  {
+    return result;
+  }
+  const std::string command =
+      "env -u ROS_NAMESPACE ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(port) + " timeout -k " +
+      std::to_string(kRunKillGrace) + " " + std::to_string(timeout) + " roslaunch --skip-log-check -p " +
+      std::to_string(port) + " diffbot_bringup four_points.launch ns:=" + ns + " lockstep:=true " +
+      "realtime_factor:=0 rviz:=false record:=false required:=true results_dir:=" + results_dir + " > " + log +
+      " 2>&1";
+  result.status = std::system(command.c_str());
+  result.completed = WIFEXITED(result.status) && WEXITSTATUS(result.status) != 124 && WEXITSTATUS(result.status) != 137;
+  return result;
+}
+
+/// A fresh directory under $TMPDIR (or /tmp) whose name starts with `prefix`, or "" on failure.
+inline std::string makeTempDir(const std::string& prefix)
+{
+  const char* tmp = std::getenv("TMPDIR");
+  std::string pattern = std::string(tmp != nullptr && *tmp != '\0' ? tmp : "/tmp") + "/" + prefix + "_XXXXXX";
+  std::vector<char> buffer(pattern.begin(), pattern.end());
+  buffer.push_back('\0');
+  return ::mkdtemp(buffer.data()) != nullptr ? std::string(buffer.data()) : "";
+}
+
+}  // namespace diffbot_test
