@@ -12,6 +12,11 @@
 # smoke run proves that the benchmark works, not how fast the machine is.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# Our own master on a free port in a network namespace of our own (tools/private_ros.sh), so a
+# running ROS system is neither joined nor disturbed.
+# shellcheck source=private_ros.sh
+source "$root/tools/private_ros.sh"
+private_ros "$0" "$@"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
 # and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
 export PATH="/usr/bin:/bin:$PATH"
@@ -39,14 +44,13 @@ rtf_row() {
   row "$name" "$value" x
 }
 
-# Our own master on a free port, so a running ROS system is not disturbed.
-port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("",0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI="http://localhost:$port"
+port="${ROS_MASTER_URI##*:}"
+port="${port%%/*}"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null; done; sleep 1;
             for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null; done; }
 trap cleanup EXIT
-rosmaster --core -p "$port" >/dev/null 2>&1 & pids+=($!)
+rosparam list >/dev/null 2>&1 || { rosmaster --core -p "$port" >/dev/null 2>&1 & pids+=($!); }
 for _ in $(seq 100); do rosparam list >/dev/null 2>&1 && break; sleep 0.1; done
 rosparam list >/dev/null 2>&1 || fail "no master on port $port"
 

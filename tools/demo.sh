@@ -2,8 +2,14 @@
 # The paper's four-point experiment, headless: runs four_points.launch, checks summary.csv,
 # draws the figures. Usage: tools/demo.sh <results_dir> [extra roslaunch args, e.g. record:=true]
 # With record:=true it also leaves diffbot.bag, and rviz.mp4 and rviz_final.png made from it.
+# It runs on a master of its own in a network namespace of its own (tools/private_ros.sh), so a
+# ROS system already running here is neither joined nor disturbed; DIFFBOT_USE_MASTER=1 joins the
+# master at ROS_MASTER_URI instead.
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=private_ros.sh
+source "$root/tools/private_ros.sh"
+private_ros "$0" "$@"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
 # and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
 export PATH="/usr/bin:/bin:$PATH"
@@ -16,7 +22,7 @@ rm -f "$results"/goal_*.csv "$results/summary.csv"
 
 echo "demo: four-point experiment (A, B, C, D), results in $results"
 start_ms=$(($(date +%s%N) / 1000000))
-# roslaunch starts its own master when none is running.
+# roslaunch starts the master at ROS_MASTER_URI (private_ros chose a free port for it).
 roslaunch diffbot_bringup four_points.launch results_dir:="$results" "$@" >"$results/roslaunch.log" 2>&1
 end_ms=$(($(date +%s%N) / 1000000))
 

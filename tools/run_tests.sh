@@ -9,8 +9,12 @@
 # (tools/fuzz.sh --list, tools/two_host_test.sh --list) plus the cases this script writes itself.
 # A test build that fails is a failed case naming the files the compiler rejected; the tests
 # that did build still run. Exit code: 0 when every expected result is there and nothing failed.
+# Every master and node runs in a network namespace of the run's own (tools/private_ros.sh).
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=private_ros.sh
+source "$root/tools/private_ros.sh"
+private_ros "$0" "$@"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
 # and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
 export PATH="/usr/bin:/bin:$PATH"
@@ -73,14 +77,22 @@ mkdir -p "$results/tools"
 expect_result "$summary_tests" "tools/test_summarize_results.py"
 echo "summariser tests: log in $ws/summarize_tests.log"
 
-# 5. A short run of each fuzz target (libFuzzer, ASan, UBSan); one case per target.
+# 5. tools/demo.sh beside a running ROS system: that system is left as it was, and nothing the
+#    demo starts can be reached from another host.
+keeps_tests="tools/keeps_to_itself.xml"
+/usr/bin/python3 "$root/tools/test_keeps_to_itself.py" --gtest_output=xml:"$results/$keeps_tests" \
+  >"$ws/keeps_to_itself.log" 2>&1
+expect_result "$keeps_tests" "tools/test_keeps_to_itself.py"
+echo "demo beside a running ROS system: log in $ws/keeps_to_itself.log"
+
+# 6. A short run of each fuzz target (libFuzzer, ASan, UBSan); one case per target.
 while read -r target; do
   expect_result "fuzz/fuzz_$target.xml" "fuzz target $target"
 done < <("$root/tools/fuzz.sh" --list)
 FUZZ_SECONDS="${FUZZ_SECONDS:-10}" "$root/tools/fuzz.sh" "$results/fuzz" >"$ws/fuzz.log" 2>&1
 echo "fuzz: log in $ws/fuzz.log"
 
-# 6. Benchmarks are not timed tests: the smoke run proves every measurement works and is sane.
+# 7. Benchmarks are not timed tests: the smoke run proves every measurement works and is sane.
 bench_log="$ws/bench_smoke.log"
 if BENCH_RESULTS="$ws/bench_smoke" "$root/tools/bench.sh" --smoke >"$bench_log" 2>&1; then
   junit bench/bench_smoke.xml bench smoke passed "" ""
@@ -91,7 +103,7 @@ else
   echo "bench smoke: FAILED, log in $bench_log"
 fi
 
-# 7. The four-point experiment on two hosts (network namespaces, one master); the script writes
+# 8. The four-point experiment on two hosts (network namespaces, one master); the script writes
 #    its cases itself (skipped with their reason where no namespace or impairment can be had).
 two_host_log="$ws/two_host.log"
 two_host_xml="two_host/two_host.xml"
