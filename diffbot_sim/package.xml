@@ -26,7 +26,7 @@
   <depend>diagnostic_updater</depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>google-benchmark</test_depend>
+  <test_depend>benchmark</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -48,6 +48,14 @@ else
   echo "catkin_lint: problems"; cat "$lint_log"
 fi
 
+# 1b. Every dependency key of every package.xml resolves on Noetic (rosdep install needs it),
+#     against the offline rosdep data in ../shared/rosdistro (DIFFBOT_ROSDISTRO); skipped, saying
+#     so, where that folder is absent.
+mkdir -p "$results/rosdep"
+/usr/bin/python3 "$root/tools/check_rosdep_keys.py" "$root" "${DIFFBOT_ROSDISTRO:-$root/../shared/rosdistro}" \
+  "$results/rosdep/rosdep_keys.xml"
+expect_result rosdep/rosdep_keys.xml "rosdep keys"
+
 # 2. The test executables. -k: what builds still runs; what does not is named here and has no
 #    result below, which the summary reports as well.
 build_log="$ws/tests_build.log"
