@@ -71,7 +71,7 @@ add_dependencies(path_publisher ${catkin_EXPORTED_TARGETS})
 target_link_libraries(path_publisher ${catkin_LIBRARIES})
 install(TARGETS path_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Fig. 6-8 from a results directory; rviz recording of a bag on a virtual display
-catkin_install_python(PROGRAMS scripts/plot_results.py scripts/fleet_goals.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_results.py scripts/fleet_goals.py scripts/diffbot_description.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/record_rviz.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # ==== end section: visualisation nodes ===========================================
 
@@ -88,6 +88,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(sim_integration_test ${catkin_LIBRARIES})
   add_dependencies(sim_integration_test ${catkin_EXPORTED_TARGETS})
   add_rostest(test/sim_conflict.test DEPENDENCIES sim_integration_test)
+  # The simulator as a drop-in base: base_footprint, start pose, initialpose; publish_tf false,
+  # joint names, covariances.
+  add_rostest_gtest(sim_drop_in_test test/sim_drop_in.test test/sim_drop_in_test.cpp)
+  target_link_libraries(sim_drop_in_test ${catkin_LIBRARIES})
+  add_dependencies(sim_drop_in_test ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/sim_drop_in_no_tf.test DEPENDENCIES sim_drop_in_test)
   add_rostest_gtest(multi_robot_test test/multi_robot.test test/multi_robot_test.cpp)
   target_link_libraries(multi_robot_test ${catkin_LIBRARIES})
   add_dependencies(multi_robot_test ${catkin_EXPORTED_TARGETS})
@@ -176,7 +182,8 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(description_urdf_test SYSTEM PRIVATE ${urdf_INCLUDE_DIRS})
     target_compile_definitions(description_urdf_test PRIVATE
       DIFFBOT_URDF_PATH="${CMAKE_CURRENT_SOURCE_DIR}/urdf/diffbot.urdf"
-      DIFFBOT_YAML_PATH="${CMAKE_CURRENT_SOURCE_DIR}/config/diffbot.yaml")
+      DIFFBOT_YAML_PATH="${CMAKE_CURRENT_SOURCE_DIR}/config/diffbot.yaml"
+      DIFFBOT_DESCRIPTION_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/scripts/diffbot_description.py")
     target_link_libraries(description_urdf_test ${urdf_LIBRARIES} ${YAML_CPP_LIBRARIES} ${catkin_LIBRARIES})
   endif()
   # path_publisher bookkeeping (offline gtest)

@@ -15,6 +15,11 @@
   <arg name="visualisation" default="true" doc="robot_state_publisher and path_publisher (what rviz draws); false for the leanest loop"/>
   <arg name="respawn_controller" default="true" doc="restart the controller if it dies"/>
   <arg name="nodelet" default="false" doc="simulator and controller as nodelets in one manager (diffbot_manager): messages pass without serialisation"/>
+  <arg name="base_frame" default="base_link" doc="child frame of odom; the robot model's root link follows it (base_footprint: REP 120)"/>
+  <arg name="publish_tf" default="true" doc="broadcast odom -> base_frame (false where an EKF publishes it)"/>
+  <arg name="x" default="0.0" doc="start (and reset) position x in odom [m]"/>
+  <arg name="y" default="0.0" doc="start (and reset) position y in odom [m]"/>
+  <arg name="yaw" default="0.0" doc="start (and reset) heading in odom [rad]"/>
   <arg if="$(arg nodelet)" name="manager" value="diffbot_manager"/>
   <arg unless="$(arg nodelet)" name="manager" value=""/>
 
@@ -26,6 +31,11 @@
     <arg name="record" value="false"/>
     <arg name="publish_clock" value="$(arg publish_clock)"/>
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="base_frame" value="$(arg base_frame)"/>
+    <arg name="publish_tf" value="$(arg publish_tf)"/>
+    <arg name="x" value="$(arg x)"/>
+    <arg name="y" value="$(arg y)"/>
+    <arg name="yaw" value="$(arg yaw)"/>
   </include>
 
   <group ns="$(arg ns)">
@@ -40,7 +50,8 @@
           args="load diffbot_control/PostureControllerNodelet $(arg manager) --no-bond" output="screen"
           respawn="$(arg respawn_controller)" respawn_delay="0.5"/>
 
-    <param name="robot_description" textfile="$(find diffbot_bringup)/urdf/diffbot.urdf"/>
+    <param name="robot_description"
+           command="$(find diffbot_bringup)/scripts/diffbot_description.py --base-frame $(arg base_frame)"/>
     <group if="$(arg visualisation)">
       <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
       <node pkg="diffbot_bringup" type="path_publisher" name="path_publisher"/>

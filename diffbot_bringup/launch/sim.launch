@@ -12,6 +12,11 @@
   <arg name="results_dir" default="$(env PWD)/results" doc="where the bag goes"/>
   <arg name="publish_clock" default="true" doc="false for every robot but one when several simulators run: they follow its /clock"/>
   <arg name="manager" default="" doc="nodelet manager (name in the robot namespace) to load the simulator into; empty: a process of its own"/>
+  <arg name="base_frame" default="base_link" doc="child frame of odom and its TF (base_footprint: REP 120, as TurtleBot3 and gazebo_ros_diff_drive)"/>
+  <arg name="publish_tf" default="true" doc="broadcast odom -> base_frame (false where an EKF such as robot_localization publishes it)"/>
+  <arg name="x" default="0.0" doc="start (and reset) position x in odom [m]"/>
+  <arg name="y" default="0.0" doc="start (and reset) position y in odom [m]"/>
+  <arg name="yaw" default="0.0" doc="start (and reset) heading in odom [rad]"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -26,12 +31,22 @@
     <node if="$(eval manager == '')" pkg="diffbot_sim" type="diffbot_sim_node" name="diffbot_sim"
           output="screen" required="true">
       <param name="publish_clock" value="$(arg publish_clock)"/>
+      <param name="base_frame" value="$(arg base_frame)"/>
+      <param name="publish_tf" value="$(arg publish_tf)"/>
+      <param name="initial_x" value="$(arg x)" type="double"/>
+      <param name="initial_y" value="$(arg y)" type="double"/>
+      <param name="initial_yaw" value="$(arg yaw)" type="double"/>
     </node>
     <!-- no bond: bondcpp's heartbeat timeouts run on ROS time, and at full lockstep speed its
          seconds are milliseconds of wall time, so a bond would break at random -->
     <node unless="$(eval manager == '')" pkg="nodelet" type="nodelet" name="diffbot_sim"
           args="load diffbot_sim/SimNodelet $(arg manager) --no-bond" output="screen" required="true">
       <param name="publish_clock" value="$(arg publish_clock)"/>
+      <param name="base_frame" value="$(arg base_frame)"/>
+      <param name="publish_tf" value="$(arg publish_tf)"/>
+      <param name="initial_x" value="$(arg x)" type="double"/>
+      <param name="initial_y" value="$(arg y)" type="double"/>
+      <param name="initial_yaw" value="$(arg yaw)" type="double"/>
     </node>
 
     <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_bringup)/rviz/diffbot.rviz"/>

@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <set>
@@ -112,6 +113,60 @@ TEST_F(DescriptionTest, RootIsBaseLink)
 {
   ASSERT_TRUE(model_.getRoot() != nullptr);
   EXPECT_EQ(model_.getRoot()->name, kBaseLink);
+}
+
+/// The description diffbot.launch loads (scripts/diffbot_description.py) for a ~base_frame.
+std::string describedFor(const std::string& base_frame)
+{
+  const std::string command = std::string(DIFFBOT_DESCRIPTION_SCRIPT) + " --base-frame " + base_frame;
+  std::string text;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr)
+  {
+    return text;
+  }
+  char buffer[4096];
+  size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0)
+  {
+    text.append(buffer, n);
+  }
+  return ::pclose(pipe) == 0 ? text : std::string();
+}
+
+TEST(DescriptionForBaseFrame, BaseLinkIsTheFileAsItIs)
+{
+  urdf::Model model;
+  ASSERT_TRUE(model.initString(describedFor(kBaseLink)));
+  ASSERT_TRUE(model.getRoot() != nullptr);
+  EXPECT_EQ(model.getRoot()->name, kBaseLink);
+}
+
+TEST(DescriptionForBaseFrame, BaseFootprintIsTheRootAboveBaseLink)
+{
+  // REP 120: odom -> base_footprint (the simulator's TF with ~base_frame base_footprint) ->
+  // base_link by a fixed joint; base_link already lies on the ground, so the joint is the identity.
+  urdf::Model model;
+  ASSERT_TRUE(model.initString(describedFor("base_footprint")));
+  ASSERT_TRUE(model.getRoot() != nullptr);
+  EXPECT_EQ(model.getRoot()->name, "base_footprint");
+  const urdf::LinkConstSharedPtr base = model.getLink(kBaseLink);
+  ASSERT_TRUE(base != nullptr);
+  ASSERT_TRUE(base->parent_joint != nullptr);
+  EXPECT_EQ(base->parent_joint->type, urdf::Joint::FIXED);
+  EXPECT_EQ(base->parent_joint->parent_link_name, "base_footprint");
+  const urdf::Pose& origin = base->parent_joint->parent_to_joint_origin_transform;
+  EXPECT_NEAR(origin.position.x, 0.0, kLengthTolerance);
+  EXPECT_NEAR(origin.position.y, 0.0, kLengthTolerance);
+  EXPECT_NEAR(origin.position.z, 0.0, kLengthTolerance);
+  EXPECT_NEAR(origin.rotation.w, 1.0, kAxisTolerance);
+  // The rest of the tree is the file's: the wheels still hang off base_link.
+  for (const WheelSpec& wheel : kWheels)
+  {
+    const urdf::JointConstSharedPtr joint = model.getJoint(wheel.joint);
+    ASSERT_TRUE(joint != nullptr) << wheel.joint;
+    EXPECT_EQ(joint->parent_link_name, kBaseLink);
+  }
 }
 
 TEST_F(DescriptionTest, WheelJointsAreContinuousAboutPlusY)

@@ -92,6 +92,46 @@ bool ParamReader::readString(const std::string& key, std::string& value, const s
   return true;
 }
 
+bool ParamReader::readDoubleList(const std::string& key, std::vector<double>& values)
+{
+  XmlRpc::XmlRpcValue raw;
+  if (!nh_.getParam(key, raw))
+  {
+    return true;
+  }
+  const std::string problem = "parameter '" + nh_.resolveName(key) + "' = " + raw.toXml() + " must be a list of " +
+                              std::to_string(values.size()) + " finite numbers";
+  if (raw.getType() != XmlRpc::XmlRpcValue::TypeArray || static_cast<size_t>(raw.size()) != values.size())
+  {
+    fail(problem);
+    return false;
+  }
+  std::vector<double> read(values.size());
+  for (int i = 0; i < raw.size(); ++i)
+  {
+    if (raw[i].getType() == XmlRpc::XmlRpcValue::TypeDouble)
+    {
+      read[i] = static_cast<double>(raw[i]);
+    }
+    else if (raw[i].getType() == XmlRpc::XmlRpcValue::TypeInt)
+    {
+      read[i] = static_cast<int>(raw[i]);
+    }
+    else
+    {
+      fail(problem);
+      return false;
+    }
+    if (!std::isfinite(read[i]))
+    {
+      fail(problem);
+      return false;
+    }
+  }
+  values = read;
+  return true;
+}
+
 void ParamReader::fail(const std::string& message)
 {
   if (error_.empty() && !message.empty())

@@ -23,6 +23,34 @@ constexpr double kLockstepPoll = 0.001; ///< longest block of one callback wait 
 /// While a lockstep wait lasts beyond lockstep_timeout, the diagnostics are published this often
 /// (simulated time stands still then, and the updater's own period is in simulated time) [s, wall].
 constexpr double kStallReportPeriod = 1.0;
+
+/// Reads the private keys of what each robot publishes and where it starts; failures go to `reader`.
+RobotOutputs readOutputs(ParamReader& reader)
+{
+  RobotOutputs outputs;
+  reader.readString("left_wheel_joint", outputs.left_joint, outputs.left_joint);
+  reader.readString("right_wheel_joint", outputs.right_joint, outputs.right_joint);
+  reader.readDoubleList("pose_covariance_diagonal", outputs.pose_covariance_diagonal);
+  reader.readDoubleList("twist_covariance_diagonal", outputs.twist_covariance_diagonal);
+  reader.readDouble("initial_x", outputs.initial_x, outputs.initial_x);
+  reader.readDouble("initial_y", outputs.initial_y, outputs.initial_y);
+  reader.readDouble("initial_yaw", outputs.initial_yaw, outputs.initial_yaw);
+  if (outputs.left_joint.empty() || outputs.right_joint.empty() || outputs.left_joint == outputs.right_joint)
+  {
+    reader.fail("parameters '" + reader.resolveName("left_wheel_joint") + "' = '" + outputs.left_joint + "' and '" +
+                reader.resolveName("right_wheel_joint") + "' = '" + outputs.right_joint +
+                "' must be two different, non-empty joint names");
+  }
+  const auto check_variances = [&reader](const char* key, const std::vector<double>& diagonal) {
+    if (std::any_of(diagonal.begin(), diagonal.end(), [](double variance) { return variance < 0.0; }))
+    {
+      reader.fail("parameter '" + reader.resolveName(key) + "' has a negative entry: a variance is >= 0");
+    }
+  };
+  check_variances("pose_covariance_diagonal", outputs.pose_covariance_diagonal);
+  check_variances("twist_covariance_diagonal", outputs.twist_covariance_diagonal);
+  return outputs;
+}
 }  // namespace
 
 SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
@@ -51,6 +79,8 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
   private_reader.readString("odom_frame", names.odom_frame, names.odom_frame);
   private_reader.readString("base_frame", names.base_frame, names.base_frame);
   private_reader.readBool("publish_clock", publish_clock_, true);
+  private_reader.readBool("publish_tf", publish_tf_, true);
+  const RobotOutputs outputs = readOutputs(private_reader);
   const std::vector<std::string> fleet = readFleet(private_reader);
   if (!publish_clock_ && !ros::Time::isSimTime())
   {
@@ -72,17 +102,20 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
   diagnostics_.setHardwareID("diffbot_sim");
   if (fleet.empty())
   {
-    robots_.push_back(std::make_unique<SimRobot>(nh_, params, settings, names, diagnostics_));
+    robots_.push_back(std::make_unique<SimRobot>(nh_, params, settings, names, outputs, diagnostics_));
   }
   for (const std::string& robot : fleet)
   {
     RobotNames fleet_names{ robot + "/" + names.odom_frame, robot + "/" + names.base_frame, robot };
     robots_.push_back(
-        std::make_unique<SimRobot>(ros::NodeHandle(nh_, robot), params, settings, fleet_names, diagnostics_));
+        std::make_unique<SimRobot>(ros::NodeHandle(nh_, robot), params, settings, fleet_names, outputs, diagnostics_));
   }
   // "/tf" is resolved through the node handle, so a launch file's remap of /tf (one TF tree per
   // robot namespace) applies, in a process and in a nodelet alike.
-  tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>("/tf", kOutputQueue);
+  if (publish_tf_)
+  {
+    tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>("/tf", kOutputQueue);
+  }
   if (publish_clock_)
   {
     // Latched in lockstep: a node that connects while the simulator waits at a tick still learns
@@ -121,7 +154,10 @@ void SimNode::publish()
   {
     robots_[i]->publish(stamp, tf->transforms[i]);
   }
-  tf_pub_.publish(tf);
+  if (publish_tf_)
+  {
+    tf_pub_.publish(tf);
+  }
 }
 
 void SimNode::waitForLockstepCommands()

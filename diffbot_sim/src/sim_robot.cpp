@@ -3,6 +3,9 @@
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/JointState.h>
 
+#include <tf2/LinearMath/Matrix3x3.h>
+#include <tf2/LinearMath/Quaternion.h>
+
 #include <boost/make_shared.hpp>
 #include <cmath>
 #include <utility>
@@ -16,25 +19,34 @@ constexpr uint32_t kCommandQueue = 10;    ///< subscriber queue of wheel_cmd / c
 /// process may fall behind for a while, and a short queue would drop what it records.
 constexpr uint32_t kOutputQueue = 2000;
 constexpr double kWarnPeriod = 2.0;       ///< throttle period of repeated warnings [s]
-constexpr double kPoseCovariance = 1e-9;  ///< diagonal covariance of the exact pose [m^2, rad^2]
-constexpr double kTwistCovariance = 1e-9; ///< diagonal covariance of the exact twist [(m/s)^2, (rad/s)^2]
 constexpr double kRateTolerance = 0.1;    ///< accepted relative deviation of the odom rate (diagnostics) [-]
 constexpr int kCovarianceSide = 6;        ///< the 6x6 covariance matrices of nav_msgs/Odometry [-]
-const char* const kLeftJoint = "left_wheel_joint";
-const char* const kRightJoint = "right_wheel_joint";
+/// An initial pose's quaternion may differ from unit length by this much (it is normalised) [-].
+constexpr double kQuaternionNormTolerance = 0.01;
+/// Largest roll or pitch of an initial pose: the robot stays on the ground plane [rad].
+constexpr double kMaxTilt = 0.01;
+
+/// The frame without a leading slash (tf2 names have none).
+std::string stripSlash(const std::string& frame)
+{
+  return !frame.empty() && frame.front() == '/' ? frame.substr(1) : frame;
+}
 }  // namespace
 
 SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSettings& settings, RobotNames names,
-                   diagnostic_updater::Updater& diagnostics)
+                   RobotOutputs outputs, diagnostic_updater::Updater& diagnostics)
   : nh_(std::move(nh))
   , simulator_(params, settings)
   , names_(std::move(names))
+  , outputs_(std::move(outputs))
   , log_prefix_(names_.label.empty() ? "diffbot_sim: " : "diffbot_sim " + names_.label + ": ")
 {
   wheel_cmd_sub_ = nh_.subscribe("wheel_cmd", kCommandQueue, &SimRobot::wheelCommandCallback, this,
                                  ros::TransportHints().tcpNoDelay());
   cmd_vel_sub_ = nh_.subscribe("cmd_vel", kCommandQueue, &SimRobot::twistCommandCallback, this,
                                ros::TransportHints().tcpNoDelay());
+  simulator_.setPose(outputs_.initial_x, outputs_.initial_y, outputs_.initial_yaw);
+  initial_pose_sub_ = nh_.subscribe("initialpose", kCommandQueue, &SimRobot::initialPoseCallback, this);
   reset_srv_ = nh_.advertiseService("reset", &SimRobot::resetService, this);
   set_pose_srv_ = nh_.advertiseService("set_pose", &SimRobot::setPoseService, this);
   // Latched in lockstep: a controller whose odom connection comes up while the simulator waits at
@@ -98,22 +110,76 @@ void SimRobot::reportCommandResult(CommandResult result, const char* topic, doub
 bool SimRobot::resetService(std_srvs::Empty::Request& /*request*/, std_srvs::Empty::Response& /*response*/)
 {
   simulator_.reset();
-  ROS_INFO("%sreset to the origin at rest", log_prefix_.c_str());
+  simulator_.setPose(outputs_.initial_x, outputs_.initial_y, outputs_.initial_yaw);
+  ROS_INFO("%sreset to the start pose (x=%.4f m, y=%.4f m, yaw=%.4f rad) at rest", log_prefix_.c_str(),
+           outputs_.initial_x, outputs_.initial_y, outputs_.initial_yaw);
   return true;
+}
+
+std::string SimRobot::teleport(double x, double y, double yaw)
+{
+  if (!simulator_.setPose(x, y, yaw))
+  {
+    return "x, y and yaw must be finite";
+  }
+  ROS_INFO("%sset_pose x=%.4f m, y=%.4f m, yaw=%.4f rad", log_prefix_.c_str(), x, y, yaw);
+  return "";
 }
 
 bool SimRobot::setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response)
 {
-  response.success = simulator_.setPose(request.x, request.y, request.yaw);
+  const std::string error = teleport(request.x, request.y, request.yaw);
+  response.success = error.empty();
   if (!response.success)
   {
-    response.message = "refused: x, y and yaw must be finite";
+    response.message = "refused: " + error;
     ROS_WARN("%sset_pose refused non-finite pose (x=%g, y=%g, yaw=%g)", log_prefix_.c_str(), request.x, request.y,
              request.yaw);
-    return true;
   }
-  ROS_INFO("%sset_pose x=%.4f m, y=%.4f m, yaw=%.4f rad", log_prefix_.c_str(), request.x, request.y, request.yaw);
   return true;
+}
+
+void SimRobot::initialPoseCallback(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
+{
+  const geometry_msgs::Pose& pose = msg->pose.pose;
+  const auto& q = pose.orientation;
+  const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  std::string error;
+  const std::string frame = stripSlash(msg->header.frame_id);
+  if (!frame.empty() && frame != stripSlash(names_.odom_frame))
+  {
+    error = "header.frame_id '" + msg->header.frame_id + "' is not the odometry frame '" + names_.odom_frame + "'";
+  }
+  else if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y) || !std::isfinite(pose.position.z) ||
+           !std::isfinite(norm))
+  {
+    error = "pose.pose holds a non-finite value";
+  }
+  else if (std::abs(norm - 1.0) > kQuaternionNormTolerance)
+  {
+    error = "pose.pose.orientation has length " + std::to_string(norm) + ", not 1";
+  }
+  double roll = 0.0;
+  double pitch = 0.0;
+  double yaw = 0.0;
+  if (error.empty())
+  {
+    tf2::Matrix3x3(tf2::Quaternion(q.x / norm, q.y / norm, q.z / norm, q.w / norm)).getRPY(roll, pitch, yaw);
+    if (std::abs(roll) > kMaxTilt || std::abs(pitch) > kMaxTilt)
+    {
+      error = "pose.pose.orientation tilts the robot out of the ground plane (roll " + std::to_string(roll) +
+              " rad, pitch " + std::to_string(pitch) + " rad)";
+    }
+  }
+  if (error.empty())
+  {
+    error = teleport(pose.position.x, pose.position.y, yaw);
+  }
+  if (!error.empty())
+  {
+    ROS_WARN("%srefused initialpose from %s: %s", log_prefix_.c_str(),
+             msg->header.frame_id.empty() ? "(no frame)" : msg->header.frame_id.c_str(), error.c_str());
+  }
 }
 
 void SimRobot::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
@@ -208,8 +274,8 @@ void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped& 
   odom->twist.twist.angular.z = s.omega;
   for (int i = 0; i < kCovarianceSide; ++i)
   {
-    odom->pose.covariance[i * (kCovarianceSide + 1)] = kPoseCovariance;
-    odom->twist.covariance[i * (kCovarianceSide + 1)] = kTwistCovariance;
+    odom->pose.covariance[i * (kCovarianceSide + 1)] = outputs_.pose_covariance_diagonal[i];
+    odom->twist.covariance[i * (kCovarianceSide + 1)] = outputs_.twist_covariance_diagonal[i];
   }
   odom_pub_.publish(odom);
 
@@ -223,7 +289,7 @@ void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped& 
   const double r = simulator_.model().params().wheel_radius;
   auto joints = boost::make_shared<sensor_msgs::JointState>();
   joints->header.stamp = stamp;
-  joints->name = { kLeftJoint, kRightJoint };
+  joints->name = { outputs_.left_joint, outputs_.right_joint };
   joints->position = { s.theta_l, s.theta_r };
   joints->velocity = { speeds.left, speeds.right };
   joints->effort = { r * forces.left, r * forces.right };  // tau = r F [N m]

@@ -39,6 +39,15 @@ public:
   /// \brief Reads a string; a missing key keeps the given default.
   bool readString(const std::string& key, std::string& value, const std::string& default_value);
 
+  /**
+   * \brief Reads a list of exactly `values.size()` finite numbers; a missing key keeps `values`.
+   * \param key parameter name
+   * \param[in,out] values the defaults in, the list read out
+   * \return false (and the error names the key and what it holds) on another type, length or a
+   *         non-finite entry
+   */
+  bool readDoubleList(const std::string& key, std::vector<double>& values);
+
   /// \brief The fully resolved name of a key, for messages.
   std::string resolveName(const std::string& key) const { return nh_.resolveName(key); }
 

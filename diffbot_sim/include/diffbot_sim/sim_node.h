@@ -41,8 +41,9 @@ class SimNode
 public:
   /**
    * \param nh node handle in the robot's (or fleet's) namespace: topics and the shared YAML keys
-   * \param private_nh private node handle (~odom_frame, ~base_frame, ~publish_clock, ~robots,
-   *        ~robot_prefix)
+   * \param private_nh private node handle (~odom_frame, ~base_frame, ~publish_clock, ~publish_tf,
+   *        ~robots, ~robot_prefix, ~left_wheel_joint, ~right_wheel_joint, ~pose_covariance_diagonal,
+   *        ~twist_covariance_diagonal, ~initial_x, ~initial_y, ~initial_yaw)
    */
   SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
 
@@ -79,6 +80,7 @@ private:
   ros::Publisher clock_pub_;
   ros::Publisher tf_pub_;
   bool publish_clock_ = true;  ///< false: follow another simulator's /clock (several processes)
+  bool publish_tf_ = true;     ///< false: no odom -> base TF (an EKF publishes it)
   double time_offset_ = 0.0;   ///< sim time of the follower's start on the leader's clock [s]
   std::atomic<bool> stop_{ false };
 

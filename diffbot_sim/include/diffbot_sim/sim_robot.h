@@ -4,6 +4,7 @@
 #include <diagnostic_updater/publisher.h>
 #include <diffbot_msgs/SetPose.h>
 #include <diffbot_msgs/WheelVelocities.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <ros/ros.h>
@@ -11,6 +12,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "diffbot_sim/simulator.h"
 
@@ -25,10 +27,32 @@ struct RobotNames
   std::string label;                    ///< prefix of log lines and diagnostic names ("" for a lone robot)
 };
 
+/// Covariance of what the simulation knows exactly (x, y, yaw; v, omega) [m^2, rad^2, (m/s)^2, (rad/s)^2].
+constexpr double kExactCovariance = 1e-9;
+/// Covariance of what a planar robot does not measure (z, roll, pitch and their rates), as
+/// robot_localization users expect of a diff-drive base [m^2, rad^2, (m/s)^2, (rad/s)^2].
+constexpr double kUnmeasuredCovariance = 1e6;
+
+/// \brief What a robot publishes besides its frames, and where it starts (the node's private keys).
+struct RobotOutputs
+{
+  std::string left_joint = "left_wheel_joint";    ///< joint_states name of the left wheel (~left_wheel_joint)
+  std::string right_joint = "right_wheel_joint";  ///< joint_states name of the right wheel (~right_wheel_joint)
+  /// Diagonal of odom's pose covariance, x y z roll pitch yaw (~pose_covariance_diagonal) [m^2, rad^2].
+  std::vector<double> pose_covariance_diagonal{ kExactCovariance,      kExactCovariance,      kUnmeasuredCovariance,
+                                                kUnmeasuredCovariance, kUnmeasuredCovariance, kExactCovariance };
+  /// Diagonal of odom's twist covariance, same order (~twist_covariance_diagonal) [(m/s)^2, (rad/s)^2].
+  std::vector<double> twist_covariance_diagonal{ pose_covariance_diagonal };
+  double initial_x = 0.0;    ///< start pose, also the pose of `reset` (~initial_x) [m]
+  double initial_y = 0.0;    ///< (~initial_y) [m]
+  double initial_yaw = 0.0;  ///< (~initial_yaw) [rad]
+};
+
 /**
  * \brief The ROS interface of one robot inside a simulator node: its Simulator, the subscriptions
- *        wheel_cmd and cmd_vel, the services reset and set_pose, and the publications odom and
- *        joint_states, all relative to the robot's node handle (its namespace).
+ *        wheel_cmd, cmd_vel and initialpose (rviz's 2D Pose Estimate, a teleport as set_pose), the
+ *        services reset and set_pose, and the publications odom and joint_states, all relative to
+ *        the robot's node handle (its namespace).
  *
  * The owning SimNode drives it: advancePeriod(), then publish() with the shared stamp. Messages are
  * published as shared pointers, so subscribers in the same process (nodelets) get them without a copy.
@@ -41,10 +65,11 @@ public:
    * \param params physical parameters (validated)
    * \param settings timing settings (validated)
    * \param names frames and label
+   * \param outputs joint names, covariances, start pose (validated)
    * \param diagnostics the node's updater; the robot adds its odom rate and command tasks
    */
   SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSettings& settings, RobotNames names,
-           diagnostic_updater::Updater& diagnostics);
+           RobotOutputs outputs, diagnostic_updater::Updater& diagnostics);
 
   /// \brief One publication period of physics and watchdog; logs watchdog transitions.
   void advancePeriod();
@@ -88,16 +113,21 @@ private:
                            const std::string& publisher);
   bool resetService(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   bool setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_msgs::SetPose::Response& response);
+  void initialPoseCallback(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
+  /// Teleports to (x, y, yaw) at rest; "" on success, else why not.
+  std::string teleport(double x, double y, double yaw);
   void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
   void lockstepDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_;
   Simulator simulator_;
   RobotNames names_;
+  RobotOutputs outputs_;
   std::string log_prefix_;  ///< "diffbot_sim: " or "diffbot_sim <label>: "
 
   ros::Subscriber wheel_cmd_sub_;
   ros::Subscriber cmd_vel_sub_;
+  ros::Subscriber initial_pose_sub_;
   ros::ServiceServer reset_srv_;
   ros::ServiceServer set_pose_srv_;
   ros::Publisher odom_pub_;
