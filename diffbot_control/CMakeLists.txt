@@ -86,16 +86,28 @@ install(DIRECTORY include/${PROJECT_NAME}/
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  # The tests of "the default robot and gains" read them from the one file that defines them,
+  # diffbot_bringup/config/diffbot.yaml (test/shipped_config.h, yaml-cpp). Only its path is used:
+  # a dependency on diffbot_bringup would be a cycle (diffbot_bringup runs this package's node).
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+  set(DIFFBOT_SHIPPED_YAML "${PROJECT_SOURCE_DIR}/../diffbot_bringup/config/diffbot.yaml")
+
   # Unit tests of the law (no ROS master).
   catkin_add_gtest(test_posture_law test/test_posture_law.cpp)
-  target_link_libraries(test_posture_law ${PROJECT_NAME}_core)
+  target_link_libraries(test_posture_law ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_include_directories(test_posture_law SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
+  target_compile_definitions(test_posture_law PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}")
 
   catkin_add_gtest(test_goal_check test/test_goal_check.cpp)
   target_link_libraries(test_goal_check ${PROJECT_NAME}_core)
 
   # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS.
   catkin_add_gtest(test_closed_loop_model test/test_closed_loop_model.cpp)
-  target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_core_libraries})
+  target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_core_libraries}
+    ${YAML_CPP_LIBRARIES})
+  target_include_directories(test_closed_loop_model SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
+  target_compile_definitions(test_closed_loop_model PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}")
 
   # The node alone against a fake clock and odometry published by the test.
   find_package(rostest REQUIRED)

@@ -10,17 +10,30 @@
 #include <vector>
 
 #include "diffbot_control/posture_law.h"
+#include "shipped_config.h"
 
 namespace diffbot_control
 {
 namespace
 {
 
-// The default robot and gains of diffbot_bringup/config/diffbot.yaml.
-constexpr double kWheelRadius = 0.033;     // [m]
-constexpr double kWheelSeparation = 0.16;  // [m]
-constexpr double kMaxWheelSpeed = 6.0;     // [rad/s]
-const PostureGains kDefaultGains{ 1.0, 3.0, 2.0 };
+// The default robot and gains: read from diffbot_bringup/config/diffbot.yaml (shipped_config.h).
+const PostureGains& defaultGains()
+{
+  return test::shippedConfig().controller.gains;
+}
+double wheelRadius()  // r [m]
+{
+  return test::shippedConfig().controller.wheel_radius;
+}
+double wheelSeparation()  // L [m]
+{
+  return test::shippedConfig().controller.wheel_separation;
+}
+double maxWheelSpeed()  // [rad/s]
+{
+  return test::shippedConfig().controller.max_wheel_speed;
+}
 
 constexpr double kStep = 5.0e-3;            // integration step of the kinematic closed loop [s]
 constexpr double kHorizon = 30.0;           // longest simulated time per start pose [s]
@@ -110,8 +123,8 @@ Controller unlimited(const PostureLaw& law, const Pose2D& goal)
 Controller wheelLimited(const PostureLaw& law, const Pose2D& goal)
 {
   return [&law, goal](const Pose2D& robot) {
-    return limitWheelSpeeds(law.command(postureErrors(robot, goal)), kWheelRadius, kWheelSeparation,
-                            kMaxWheelSpeed)
+    return limitWheelSpeeds(law.command(postureErrors(robot, goal)), wheelRadius(), wheelSeparation(),
+                            maxWheelSpeed())
         .body;
   };
 }
@@ -232,15 +245,15 @@ TEST(PostureLaw, CosSinOverAlphaLimitAndContinuity)
   }
   EXPECT_NEAR(cosSinOverAlpha(M_PI / 4.0), 0.5 / (M_PI / 4.0), kExact);
   // And omega at alpha = 0 is finite.
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const BodyVelocity body = law.command({ 0.1, 0.2, 0.0, 0.0 });
-  EXPECT_NEAR(body.omega, kDefaultGains.k1 * kDefaultGains.k3 * 0.2, kExact);
-  EXPECT_NEAR(body.v, kDefaultGains.k1 * 0.1, kExact);
+  EXPECT_NEAR(body.omega, defaultGains().k1 * defaultGains().k3 * 0.2, kExact);
+  EXPECT_NEAR(body.v, defaultGains().k1 * 0.1, kExact);
 }
 
 TEST(PostureLaw, LyapunovDecreasesOnGridAroundGoalOrientationZero)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const Pose2D goal{ 0.0, 0.0, 0.0 };
   for (const Pose2D& start : startGrid(goal))
   {
@@ -250,7 +263,7 @@ TEST(PostureLaw, LyapunovDecreasesOnGridAroundGoalOrientationZero)
 
 TEST(PostureLaw, LyapunovDecreasesOnGridWithWheelSpeedLimitAndAnyGoal)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   for (const Pose2D& goal : { Pose2D{ 0.0, 0.0, 0.0 }, Pose2D{ 0.4, -0.3, 2.0 }, Pose2D{ -1.0, 0.5, M_PI } })
   {
     for (const Pose2D& start : startGrid(goal))
@@ -272,7 +285,7 @@ TEST(PostureLaw, LyapunovDecreasesWithOtherGains)
 
 TEST(PostureLaw, MirroredStartsGiveMirroredCommands)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const Pose2D goal{ 0.0, 0.0, 0.0 };
   for (double x = -1.0; x <= 1.0; x += 0.25)
   {
@@ -294,8 +307,8 @@ TEST(PostureLaw, MirroredStartsGiveMirroredCommands)
         const BodyVelocity cm = law.command(m);
         EXPECT_NEAR(cm.v, c.v, kExact) << describe(start);
         EXPECT_NEAR(cm.omega, -c.omega, kExact) << describe(start);
-        const WheelCommand w = limitWheelSpeeds(c, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
-        const WheelCommand wm = limitWheelSpeeds(cm, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
+        const WheelCommand w = limitWheelSpeeds(c, wheelRadius(), wheelSeparation(), maxWheelSpeed());
+        const WheelCommand wm = limitWheelSpeeds(cm, wheelRadius(), wheelSeparation(), maxWheelSpeed());
         EXPECT_NEAR(wm.wheels.right, w.wheels.left, kExact);
         EXPECT_NEAR(wm.wheels.left, w.wheels.right, kExact);
       }
@@ -305,13 +318,13 @@ TEST(PostureLaw, MirroredStartsGiveMirroredCommands)
 
 TEST(PostureLaw, PaperCaseAStartsInReverse)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const Pose2D origin{ 0.0, 0.0, 0.0 };
   const Pose2D a{ -0.1, 0.1, 0.0 };
   const BodyVelocity first = law.command(postureErrors(origin, a));
   EXPECT_LT(first.v, 0.0);
   EXPECT_GT(first.omega, 0.0);  // turning left, towards +y, while backing
-  const WheelCommand wheels = limitWheelSpeeds(first, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
+  const WheelCommand wheels = limitWheelSpeeds(first, wheelRadius(), wheelSeparation(), maxWheelSpeed());
   EXPECT_LT(wheels.body.v, 0.0);
 
   // The closed loop from the origin reaches A with orientation 0.
@@ -329,7 +342,7 @@ TEST(PostureLaw, PaperCaseAStartsInReverse)
 
 TEST(PostureLaw, PaperPointsBAndCStartForward)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   EXPECT_GT(law.command(postureErrors({ 0, 0, 0 }, { 0.1, 0.1, 0.0 })).v, 0.0);
   EXPECT_GT(law.command(postureErrors({ 0, 0, 0 }, { 0.1, -0.1, 0.0 })).v, 0.0);
   EXPECT_LT(law.command(postureErrors({ 0, 0, 0 }, { -0.1, -0.1, 0.0 })).v, 0.0);
@@ -337,7 +350,7 @@ TEST(PostureLaw, PaperPointsBAndCStartForward)
 
 TEST(PostureLaw, GoalOrientationIsTheRotatedProblem)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const Pose2D goal{ 0.7, -0.4, 2.2 };
   const Pose2D origin_goal{ 0.0, 0.0, 0.0 };
   // Robot pose expressed in the goal's frame.
@@ -359,12 +372,14 @@ TEST(PostureLaw, GoalOrientationIsTheRotatedProblem)
     EXPECT_NEAR(c.omega, r.omega, 1e-9) << describe(start);
   }
 
-  // The same motion: integrate both problems and compare in the goal frame.
+  // The same motion: integrate both problems and compare in the goal frame, until the robot is so
+  // close to the goal that the coordinates no longer resolve delta (kRelativeRhoFloor).
   Pose2D robot{ 0.2, 0.5, -0.4 };
   Pose2D rotated = toGoalFrame(robot);
   const Controller controller = wheelLimited(law, goal);
   const Controller rotated_controller = wheelLimited(law, origin_goal);
-  for (int i = 0; i < 5000; ++i)
+  const double rho_floor = kRelativeRhoFloor * std::max(std::abs(goal.x), std::abs(goal.y));
+  for (int i = 0; i < 5000 && postureErrors(robot, goal).rho >= rho_floor; ++i)
   {
     robot = stepAcrossSwitches(robot, controller, goal, kStep);
     rotated = stepAcrossSwitches(rotated, rotated_controller, origin_goal, kStep);
@@ -403,14 +418,14 @@ TEST(WheelSpeeds, ScalingKeepsCurvature)
     for (double omega : rates)
     {
       const BodyVelocity body{ v, omega };
-      const WheelCommand c = limitWheelSpeeds(body, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
-      const WheelSpeeds raw = diffbot_sim::wheelSpeedsFromBody(body, kWheelRadius, kWheelSeparation);
+      const WheelCommand c = limitWheelSpeeds(body, wheelRadius(), wheelSeparation(), maxWheelSpeed());
+      const WheelSpeeds raw = diffbot_sim::wheelSpeedsFromBody(body, wheelRadius(), wheelSeparation());
       const double largest = std::max(std::abs(raw.right), std::abs(raw.left));
       const double peak = std::max(std::abs(c.wheels.right), std::abs(c.wheels.left));
-      EXPECT_LE(peak, kMaxWheelSpeed * (1.0 + 1e-12));
-      if (largest > kMaxWheelSpeed)
+      EXPECT_LE(peak, maxWheelSpeed() * (1.0 + 1e-12));
+      if (largest > maxWheelSpeed())
       {
-        EXPECT_NEAR(peak, kMaxWheelSpeed, 1e-12);  // the faster wheel at the limit
+        EXPECT_NEAR(peak, maxWheelSpeed(), 1e-12);  // the faster wheel at the limit
         EXPECT_LT(c.scale, 1.0);
       }
       else
@@ -424,7 +439,7 @@ TEST(WheelSpeeds, ScalingKeepsCurvature)
       EXPECT_NEAR(c.body.v, c.scale * v, kExact);
       EXPECT_NEAR(c.body.omega, c.scale * omega, kExact);
       // The wheel speeds give back the body velocity (eq 4).
-      const BodyVelocity back = diffbot_sim::bodyFromWheelSpeeds(c.wheels, kWheelRadius, kWheelSeparation);
+      const BodyVelocity back = diffbot_sim::bodyFromWheelSpeeds(c.wheels, wheelRadius(), wheelSeparation());
       EXPECT_NEAR(back.v, c.body.v, 1e-12);
       EXPECT_NEAR(back.omega, c.body.omega, 1e-12);
     }
@@ -437,12 +452,12 @@ TEST(WheelSpeeds, NonFiniteInputGivesZero)
   const double inf = std::numeric_limits<double>::infinity();
   for (const BodyVelocity& body : { BodyVelocity{ nan, 0.0 }, BodyVelocity{ 0.0, inf } })
   {
-    const WheelCommand c = limitWheelSpeeds(body, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
+    const WheelCommand c = limitWheelSpeeds(body, wheelRadius(), wheelSeparation(), maxWheelSpeed());
     EXPECT_EQ(c.wheels.right, 0.0);
     EXPECT_EQ(c.wheels.left, 0.0);
     EXPECT_EQ(c.body.v, 0.0);
   }
-  EXPECT_EQ(limitWheelSpeeds({ 0.1, 0.1 }, kWheelRadius, kWheelSeparation, 0.0).wheels.right, 0.0);
+  EXPECT_EQ(limitWheelSpeeds({ 0.1, 0.1 }, wheelRadius(), wheelSeparation(), 0.0).wheels.right, 0.0);
 }
 
 TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
@@ -454,7 +469,7 @@ TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
   {
     for (double bad : bad_values)
     {
-      PostureGains gains = kDefaultGains;
+      PostureGains gains = defaultGains();
       (which == 0 ? gains.k1 : which == 1 ? gains.k2 : gains.k3) = bad;
       const std::string error = gains.validate();
       EXPECT_NE(error.find(std::string("'") + names[which] + "'"), std::string::npos) << error;
@@ -467,16 +482,20 @@ TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
       {
         EXPECT_NE(std::string(e.what()).find(names[which]), std::string::npos) << e.what();
       }
-      PostureLaw law(kDefaultGains);
+      PostureLaw law(defaultGains());
       EXPECT_FALSE(law.setGains(gains).empty());
-      EXPECT_EQ(law.gains().k1, kDefaultGains.k1);
-      EXPECT_EQ(law.gains().k2, kDefaultGains.k2);
-      EXPECT_EQ(law.gains().k3, kDefaultGains.k3);
+      EXPECT_EQ(law.gains().k1, defaultGains().k1);
+      EXPECT_EQ(law.gains().k2, defaultGains().k2);
+      EXPECT_EQ(law.gains().k3, defaultGains().k3);
     }
   }
-  PostureLaw law(kDefaultGains);
-  EXPECT_TRUE(law.setGains({ 2.0, 4.0, 1.0 }).empty());
-  EXPECT_EQ(law.gains().k1, 2.0);
+  // Valid gains, each different from the shipped ones, replace all three.
+  PostureLaw law(defaultGains());
+  const PostureGains other{ defaultGains().k1 + 1.0, defaultGains().k2 + 1.0, defaultGains().k3 + 1.0 };
+  EXPECT_TRUE(law.setGains(other).empty());
+  EXPECT_EQ(law.gains().k1, other.k1);
+  EXPECT_EQ(law.gains().k2, other.k2);
+  EXPECT_EQ(law.gains().k3, other.k3);
 }
 
 }  // namespace
@@ -485,5 +504,6 @@ TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
+  testing::AddGlobalTestEnvironment(new diffbot_control::test::ShippedConfigEnvironment);
   return RUN_ALL_TESTS();
 }
