@@ -251,6 +251,69 @@ TEST(PostureLaw, CosSinOverAlphaLimitAndContinuity)
   EXPECT_NEAR(body.v, defaultGains().k1 * 0.1, kExact);
 }
 
+/// One hand-computed case of eq 23-24: gains, errors and the expected v and omega.
+struct HandCase
+{
+  PostureGains gains;    // K1 [1/s], K2 [1/s], K3 [-]
+  PostureErrors errors;  // rho [m], delta [rad], alpha [rad]
+  double v;              // expected v [m/s]
+  double omega;          // expected omega [rad/s]
+};
+
+// Agreement of command() with the hand-computed values: rounding of a few operations on values of
+// at most ~30 [m/s, rad/s]. A wrong gain on alpha (K1 or 2 K2 for K2) moves omega by at least
+// (K2 - K1) |alpha| = 2e-4 rad/s here (at alpha = 5e-5), far above this.
+constexpr double kHandTolerance = 1.0e-12;  // [m/s, rad/s]
+
+TEST(PostureLaw, CommandMatchesEq23And24ComputedByHand)
+{
+  // v = K1 rho cos(alpha) (eq 23), omega = K2 alpha + K1 cos(alpha) sin(alpha) / alpha (alpha + K3 delta)
+  // (eq 24), seed section III, signs as in posture_law.h (omega > 0 turns left, about +z).
+  // The literals were computed independently of posture_law.cpp, with Python's mpmath at 40 digits
+  // from the double inputs and printed to 17 significant digits:
+  //   from mpmath import mp, mpf, cos, sin; mp.dps = 40
+  //   rho, a, d = map(mpf, (rho, alpha, delta)); v = k1 * rho * cos(a)
+  //   w = k2 * a + k1 * cos(a) * sin(a) / a * (a + k3 * d)
+  // Base gains 2 / 6 / 2, then each gain varied alone (K1 3.5, K2 9.5, K3 0.75), at six alpha != 0:
+  // both signs, |alpha| > pi/2 (reversing), 0.01, 5e-5 (below kSmallAlpha: the Taylor branch), and
+  // alpha + K3 delta = 0 at K3 = 2 (omega = K2 alpha alone).
+  const HandCase cases[] = {
+    { { 2.0, 6.0, 2.0 }, { 0.3, -0.4, 0.7 }, 0.45890531237069306, 4.0592214671445053 },
+    { { 2.0, 6.0, 2.0 }, { 0.05, 0.6, -1.9 }, -0.032328956686350336, -11.174578671757945 },
+    { { 2.0, 6.0, 2.0 }, { 1.2, -2.5, -0.01 }, 2.3998800009999966, -10.079332013359873 },
+    { { 2.0, 6.0, 2.0 }, { 0.8, -3.0, 3.0 }, -1.5839879945607128, 18.279415498198926 },
+    { { 2.0, 6.0, 2.0 }, { 0.02, 1.0, 5.0e-5 }, 0.039999999950000001, 4.0003999933331667 },
+    { { 2.0, 6.0, 2.0 }, { 0.25, 1.3, -2.6 }, -0.42844437668447364, -15.600000000000001 },
+    { { 3.5, 6.0, 2.0 }, { 0.3, -0.4, 0.7 }, 0.80308429664871285, 3.9536375675028845 },
+    { { 3.5, 6.0, 2.0 }, { 0.05, 0.6, -1.9 }, -0.056575674201113087, -11.005512675576404 },
+    { { 3.5, 6.0, 2.0 }, { 1.2, -2.5, -0.01 }, 4.199790001749994, -17.593831023379777 },
+    { { 3.5, 6.0, 2.0 }, { 0.8, -3.0, 3.0 }, -2.7719789904812474, 18.48897712184812 },
+    { { 3.5, 6.0, 2.0 }, { 0.02, 1.0, 5.0e-5 }, 0.069999999912500001, 7.0004749883330417 },
+    { { 3.5, 6.0, 2.0 }, { 0.25, 1.3, -2.6 }, -0.74977765919782887, -15.600000000000001 },
+    { { 2.0, 9.5, 2.0 }, { 0.3, -0.4, 0.7 }, 0.45890531237069306, 6.5092214671445051 },
+    { { 2.0, 9.5, 2.0 }, { 0.05, 0.6, -1.9 }, -0.032328956686350336, -17.824578671757945 },
+    { { 2.0, 9.5, 2.0 }, { 1.2, -2.5, -0.01 }, 2.3998800009999966, -10.114332013359873 },
+    { { 2.0, 9.5, 2.0 }, { 0.8, -3.0, 3.0 }, -1.5839879945607128, 28.779415498198926 },
+    { { 2.0, 9.5, 2.0 }, { 0.02, 1.0, 5.0e-5 }, 0.039999999950000001, 4.0005749933331667 },
+    { { 2.0, 9.5, 2.0 }, { 0.25, 1.3, -2.6 }, -0.42844437668447364, -24.700000000000001 },
+    { { 2.0, 6.0, 0.75 }, { 0.3, -0.4, 0.7 }, 0.45890531237069306, 4.7631141314219769 },
+    { { 2.0, 6.0, 0.75 }, { 0.05, 0.6, -1.9 }, -0.032328956686350336, -10.93305582007003 },
+    { { 2.0, 6.0, 0.75 }, { 1.2, -2.5, -0.01 }, 2.3998800009999966, -3.8297486716932855 },
+    { { 2.0, 6.0, 0.75 }, { 0.8, -3.0, 3.0 }, -1.5839879945607128, 17.930146125450269 },
+    { { 2.0, 6.0, 0.75 }, { 0.02, 1.0, 5.0e-5 }, 0.039999999950000001, 1.5003999974998333 },
+    { { 2.0, 6.0, 0.75 }, { 0.25, 1.3, -2.6 }, -0.42844437668447364, -15.047840840174905 },
+  };
+  for (const HandCase& c : cases)
+  {
+    SCOPED_TRACE("K1 " + std::to_string(c.gains.k1) + " K2 " + std::to_string(c.gains.k2) + " K3 " +
+                 std::to_string(c.gains.k3) + ", rho " + std::to_string(c.errors.rho) + " delta " +
+                 std::to_string(c.errors.delta) + " alpha " + std::to_string(c.errors.alpha));
+    const BodyVelocity body = PostureLaw(c.gains).command(c.errors);
+    EXPECT_NEAR(body.v, c.v, kHandTolerance);
+    EXPECT_NEAR(body.omega, c.omega, kHandTolerance);
+  }
+}
+
 TEST(PostureLaw, LyapunovDecreasesOnGridAroundGoalOrientationZero)
 {
   const PostureLaw law(defaultGains());
