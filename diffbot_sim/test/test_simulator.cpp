@@ -169,8 +169,20 @@ TEST(Simulator, WatchdogZeroesTheReferencesAndTheRobotBrakesToRest)
   EXPECT_EQ(sim.model().wheelReferences().right, kRef);
   EXPECT_NEAR(sim.model().state().v, p.wheel_radius * kRef, kSpeedTol);
 
-  // One period after it the watchdog has fired (the exact boundary is age >= command_timeout).
-  advance(sim, 2);
+  // Exactly at the timeout (age == command_timeout: 50 periods of 10 steps of 1 ms, 500 * 1e-3 is 0.5
+  // exactly in binary floating point) the watchdog fires: a command is fresh while its age is
+  // below command_timeout (simulator.h, README: "no command for this long -> references zero").
+  // The references drop at the end of that period, so the period itself still ran on the command
+  // and the robot is still cruising.
+  advance(sim, 1);
+  ASSERT_EQ(sim.commandAge(), settings.command_timeout);
+  EXPECT_TRUE(sim.watchdogActive()) << "no watchdog at age == command_timeout";
+  EXPECT_EQ(sim.model().wheelReferences().right, 0.0);
+  EXPECT_EQ(sim.model().wheelReferences().left, 0.0);
+  EXPECT_NEAR(sim.model().state().v, p.wheel_radius * kRef, kSpeedTol);
+
+  // One period after it the watchdog still holds and the robot brakes.
+  advance(sim, 1);
   EXPECT_TRUE(sim.watchdogActive());
   EXPECT_EQ(sim.model().wheelReferences().right, 0.0);
   EXPECT_EQ(sim.model().wheelReferences().left, 0.0);
