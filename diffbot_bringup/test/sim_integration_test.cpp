@@ -12,9 +12,12 @@
 #include <tf2/utils.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "ros_fixture.h"
 
@@ -32,6 +35,25 @@ constexpr double kPoseTolerance = 1e-6;        ///< set_pose accuracy [m, rad]
 constexpr double kCommandPeriod = 0.02;        ///< period of the commands the test publishes [s, wall]
 constexpr double kWheelRef = 4.0;              ///< wheel reference of the straight run [rad/s]
 constexpr double kSettleTime = 1.0;            ///< time for the wheel loop to settle [s, sim]
+/// Reference of the last command of the watchdog test: a step down from kWheelRef, so that the odom
+/// shows the period in which the simulator took it [rad/s].
+constexpr double kLastWheelRef = 3.0;
+/// Time from the watchdog zeroing the references to speed() < kStoppedSpeed, from r * kLastWheelRef
+/// = 0.099 m/s settled: saturated braking (~2.5 m/s^2) to ~8 mm/s in 40 ms, then the 10 ms wheel
+/// loop down to 0.1 mm/s; exactly 9 odom periods on diffbot_sim::Simulator with diffbot.yaml [s, sim].
+constexpr double kBrakingTime = 0.09;
+/// Stamps that must be equal (whole odom periods, printed with nanosecond resolution) [s, sim].
+constexpr double kStampTolerance = 1e-6;
+/// The simulator computes a command's age as the difference of two floating-point sim times; at
+/// exactly command_timeout it can round just below it (for commands taken at e.g. 7.52 s or 15.54 s,
+/// about 1 % of the period boundaries below 30 s), and the watchdog then acts one odom period later.
+/// So it acts within this many odom periods after command_timeout [-].
+constexpr double kWatchdogRoundingPeriods = 1.0;
+/// Delay from stamping the last command (with the test's clock) to the simulator taking it, at the
+/// launch's realtime_factor 5: the test's /clock lags by up to one odom period, plus the transport
+/// and the simulator's next pass over its callbacks. Measured: 0 or 1 odom period (10 runs, load
+/// average 3.4-4.3 on 2 cores); 0.05 s is 10 ms of wall time [s, sim].
+constexpr double kCommandLatency = 0.05;
 
 class SimIntegration : public ::testing::Test
 {
@@ -154,16 +176,79 @@ TEST_F(SimIntegration, OppositeCommandTurnsCounterClockwise)
 
 TEST_F(SimIntegration, WatchdogStopsTheRobotWhenCommandsStop)
 {
+  // Every odom message from here on (stamp, v, omega).
+  struct Sample
+  {
+    ros::Time stamp;
+    double v;      // [m/s]
+    double omega;  // [rad/s]
+  };
+  std::vector<Sample> samples;
+  odom_.onMessage([&](const nav_msgs::Odometry& msg) {
+    samples.push_back({ msg.header.stamp, msg.twist.twist.linear.x, msg.twist.twist.angular.z });
+  });
+  struct ClearHook  // the hook refers to samples: removed on every way out of the test
+  {
+    Latest<nav_msgs::Odometry>& odom;
+    ~ClearHook() { odom.onMessage(nullptr); }
+  } clear_hook{ odom_ };
+  // Drive until settled at cruise (should the test's commands stall and the watchdog act on the
+  // way, the robot speeds up again when they resume).
   const double start_time = odom_.get()->header.stamp.toSec();
-  ASSERT_TRUE(driveUntil(kWheelRef, kWheelRef,
-                         [&] { return odom_.get()->header.stamp.toSec() - start_time > kSettleTime; }));
-  ASSERT_GT(odom_.get()->twist.twist.linear.x, wheel_radius_ * kWheelRef / 2.0);
-  const double last_command = ros::Time::now().toSec();
-  // No more commands: stopped after command_timeout plus the braking time.
+  const double cruise = wheel_radius_ * kWheelRef;  // [m/s]
+  ASSERT_TRUE(driveUntil(kWheelRef, kWheelRef, [&] {
+    const auto odom = odom_.get();
+    return odom->header.stamp.toSec() - start_time > kSettleTime &&
+           std::abs(odom->twist.twist.linear.x - cruise) < kSpeedTolerance;
+  }));
+  // The last command: a step down to kLastWheelRef, then nothing until the robot is at rest.
+  diffbot_msgs::WheelVelocities last;
+  last.right = kLastWheelRef;
+  last.left = kLastWheelRef;
+  last.header.stamp = ros::Time::now();
+  wheel_pub_.publish(last);
   ASSERT_TRUE(waitFor([&] { return speed() < kStoppedSpeed; }, kWallTimeout));
-  const double stopped_at = odom_.get()->header.stamp.toSec();
-  EXPECT_GT(stopped_at - last_command, command_timeout_ * 0.5) << "stopped before the watchdog should act";
-  EXPECT_LT(stopped_at - last_command, command_timeout_ + kSettleTime) << "watchdog too slow";
+
+  // The simulator took the last command one period before the first odom that slows down from
+  // cruise; the watchdog fired one period before the first odom below the last command's speed;
+  // the robot came to rest at the first odom below kStoppedSpeed.
+  const double period = 1.0 / odom_rate_;
+  const double last_cruise = wheel_radius_ * kLastWheelRef;  // [m/s]
+  const auto slowing = std::find_if(samples.begin(), samples.end(), [&](const Sample& s) {
+    return s.stamp > last.header.stamp && s.v < cruise - kSpeedTolerance;
+  });
+  ASSERT_NE(slowing, samples.end()) << "the last command was never taken";
+  const auto braking = std::find_if(slowing, samples.end(), [&](const Sample& s) {
+    return s.v < last_cruise - kSpeedTolerance;
+  });
+  ASSERT_NE(braking, samples.end()) << "no odom shows the robot braking";
+  const auto stopped = std::find_if(braking, samples.end(), [&](const Sample& s) {
+    return std::hypot(s.v, s.omega) < kStoppedSpeed;
+  });
+  ASSERT_NE(stopped, samples.end());
+  const ros::Time taken = slowing->stamp - ros::Duration(period);
+  const ros::Time fired = braking->stamp - ros::Duration(period);
+  std::printf("last command stamped %.4f s, taken %.4f s later; watchdog %.4f s after it, at rest %.4f s after "
+              "that (command_timeout %.3f s)\n",
+              last.header.stamp.toSec(), (taken - last.header.stamp).toSec(), (fired - taken).toSec(),
+              (stopped->stamp - fired).toSec(), command_timeout_);
+
+  // On the simulator's stamps: the watchdog fires when the command's age reaches command_timeout
+  // (a command is fresh while younger; within kWatchdogRoundingPeriods), and braking takes exactly
+  // kBrakingTime.
+  const double watchdog_after = (fired - taken).toSec();  // [s, sim]
+  EXPECT_GE(watchdog_after, command_timeout_ - kStampTolerance) << "watchdog before command_timeout";
+  EXPECT_LE(watchdog_after, command_timeout_ + kWatchdogRoundingPeriods * period + kStampTolerance)
+      << "watchdog later than command_timeout";
+  EXPECT_NEAR((stopped->stamp - fired).toSec(), kBrakingTime, kStampTolerance) << "braking time";
+  // Against the test's clock: taken at or after its stamp, within kCommandLatency; so the robot is
+  // at rest within the timeout plus the braking time plus one period (and the latency).
+  EXPECT_GE((taken - last.header.stamp).toSec(), -kStampTolerance) << "taken before it was sent";
+  EXPECT_LE((taken - last.header.stamp).toSec(), kCommandLatency) << "the simulator took the command late";
+  const double at_rest = (stopped->stamp - last.header.stamp).toSec();  // [s, sim]
+  EXPECT_GE(at_rest, command_timeout_ + kBrakingTime - kStampTolerance) << "stopped before the watchdog should act";
+  EXPECT_LE(at_rest, command_timeout_ + kBrakingTime + kWatchdogRoundingPeriods * period + kCommandLatency)
+      << "watchdog too slow";
 }
 
 TEST_F(SimIntegration, NonFiniteCommandsAreRefusedAndTheLastValidIsKept)
