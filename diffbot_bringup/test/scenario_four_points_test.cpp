@@ -39,6 +39,39 @@ constexpr double kEq4Precision = 1e-6;
 constexpr double kMovingSpeed = 0.01;
 /// summary.csv's path_length and min_v equal the ones recomputed from the CSV to this [m], [m/s].
 constexpr double kSummaryPrecision = 1e-6;
+/// time_to_reach of each goal in lockstep (four_points.launch's default) with diffbot.yaml: the
+/// controller's verdict falls on a control tick, and lockstep runs are repeatable (lockstep_repeat),
+/// so the times are those of summary.csv of a run of four_points.launch and of the same law on the
+/// same model without ROS (diffbot_control's test_closed_loop_model) [s, sim]. A and D lie behind
+/// the robot (it backs up first), B and C ahead.
+constexpr double kLockstepTimeA = 5.56;
+constexpr double kLockstepTimeB = 3.30;
+constexpr double kLockstepTimeC = 3.30;
+constexpr double kLockstepTimeD = 5.56;
+/// Each time_to_reach is within this of its lockstep time: 2.5 control periods [s, sim].
+constexpr double kTimeToReachTolerance = 0.05;
+
+/// The lockstep time of a goal of four_points.yaml by its name, NaN for another name [s, sim].
+double lockstepTimeToReach(const std::string& goal)
+{
+  if (goal == "A")
+  {
+    return kLockstepTimeA;
+  }
+  if (goal == "B")
+  {
+    return kLockstepTimeB;
+  }
+  if (goal == "C")
+  {
+    return kLockstepTimeC;
+  }
+  if (goal == "D")
+  {
+    return kLockstepTimeD;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
 
 const char* const kGoalHeader =
     "t,x,y,phi,v,omega,wheel_ref_right,wheel_ref_left,wheel_right,wheel_left,rho,alpha,delta";
@@ -67,6 +100,7 @@ protected:
              nh.getParam("xy_tolerance", xy_tolerance_) && nh.getParam("yaw_tolerance", yaw_tolerance_) &&
              nh.getParam("odom_rate", odom_rate_) && nh.getParam("wheel_radius", wheel_radius_) &&
              nh.getParam("wheel_separation", wheel_separation_);
+    nh.param("lockstep", lockstep_, false);
     if (!ready_)
     {
       return;
@@ -127,6 +161,7 @@ protected:
   static inline double odom_rate_ = 0.0;         // [Hz]
   static inline double wheel_radius_ = 0.0;      // [m]
   static inline double wheel_separation_ = 0.0;  // [m]
+  static inline bool lockstep_ = false;          // the simulator waits for every control tick's command
 };
 
 TEST_F(FourPoints, reachesAllFourGoals)
@@ -134,6 +169,7 @@ TEST_F(FourPoints, reachesAllFourGoals)
   requireSummary();
   EXPECT_EQ(summary_.header_line, kSummaryHeader);
   ASSERT_EQ(scenario_.goals.size(), 4u);
+  ASSERT_TRUE(lockstep_) << "the times to reach are checked against lockstep runs: parameter lockstep must be true";
   for (size_t i = 0; i < summary_.rows.size(); ++i)
   {
     const std::vector<std::string>& row = summary_.rows[i];
@@ -147,6 +183,9 @@ TEST_F(FourPoints, reachesAllFourGoals)
     const double time = number(row, S_TIME);
     EXPECT_GT(time, 0.0) << goal.name;
     EXPECT_LE(time, goal.time_limit) << goal.name;
+    const double lockstep_time = lockstepTimeToReach(goal.name);
+    EXPECT_TRUE(std::isfinite(lockstep_time)) << "no lockstep time for goal " << goal.name;
+    EXPECT_NEAR(time, lockstep_time, kTimeToReachTolerance) << goal.name << ": time_to_reach";
     EXPECT_LE(number(row, S_POS_ERR), kToleranceMargin * xy_tolerance_) << goal.name;
     EXPECT_LE(std::abs(number(row, S_YAW_ERR)), kToleranceMargin * yaw_tolerance_) << goal.name;
     // No path to the goal is shorter than the straight line.
