@@ -10,17 +10,30 @@
 #include <vector>
 
 #include "diffbot_control/posture_law.h"
+#include "shipped_config.h"
 
 namespace diffbot_control
 {
 namespace
 {
 
-// The default robot and gains of diffbot_bringup/config/diffbot.yaml.
-constexpr double kWheelRadius = 0.033;     // [m]
-constexpr double kWheelSeparation = 0.16;  // [m]
-constexpr double kMaxWheelSpeed = 6.0;     // [rad/s]
-const PostureGains kDefaultGains{ 1.0, 3.0, 2.0 };
+// The default robot and gains: read from diffbot_bringup/config/diffbot.yaml (shipped_config.h).
+const PostureGains& defaultGains()
+{
+  return test::shippedConfig().controller.gains;
+}
+double wheelRadius()  // r [m]
+{
+  return test::shippedConfig().controller.wheel_radius;
+}
+double wheelSeparation()  // L [m]
+{
+  return test::shippedConfig().controller.wheel_separation;
+}
+double maxWheelSpeed()  // [rad/s]
+{
+  return test::shippedConfig().controller.max_wheel_speed;
+}
 
 constexpr double kStep = 5.0e-3;            // integration step of the kinematic closed loop [s]
 constexpr double kHorizon = 30.0;           // longest simulated time per start pose [s]
@@ -110,8 +123,8 @@ Controller unlimited(const PostureLaw& law, const Pose2D& goal)
 Controller wheelLimited(const PostureLaw& law, const Pose2D& goal)
 {
   return [&law, goal](const Pose2D& robot) {
-    return limitWheelSpeeds(law.command(postureErrors(robot, goal)), kWheelRadius, kWheelSeparation,
-                            kMaxWheelSpeed)
+    return limitWheelSpeeds(law.command(postureErrors(robot, goal)), wheelRadius(), wheelSeparation(),
+                            maxWheelSpeed())
         .body;
   };
 }
@@ -232,15 +245,78 @@ TEST(PostureLaw, CosSinOverAlphaLimitAndContinuity)
   }
   EXPECT_NEAR(cosSinOverAlpha(M_PI / 4.0), 0.5 / (M_PI / 4.0), kExact);
   // And omega at alpha = 0 is finite.
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const BodyVelocity body = law.command({ 0.1, 0.2, 0.0, 0.0 });
-  EXPECT_NEAR(body.omega, kDefaultGains.k1 * kDefaultGains.k3 * 0.2, kExact);
-  EXPECT_NEAR(body.v, kDefaultGains.k1 * 0.1, kExact);
+  EXPECT_NEAR(body.omega, defaultGains().k1 * defaultGains().k3 * 0.2, kExact);
+  EXPECT_NEAR(body.v, defaultGains().k1 * 0.1, kExact);
+}
+
+/// One hand-computed case of eq 23-24: gains, errors and the expected v and omega.
+struct HandCase
+{
+  PostureGains gains;    // K1 [1/s], K2 [1/s], K3 [-]
+  PostureErrors errors;  // rho [m], delta [rad], alpha [rad]
+  double v;              // expected v [m/s]
+  double omega;          // expected omega [rad/s]
+};
+
+// Agreement of command() with the hand-computed values: rounding of a few operations on values of
+// at most ~30 [m/s, rad/s]. A wrong gain on alpha (K1 or 2 K2 for K2) moves omega by at least
+// (K2 - K1) |alpha| = 2e-4 rad/s here (at alpha = 5e-5), far above this.
+constexpr double kHandTolerance = 1.0e-12;  // [m/s, rad/s]
+
+TEST(PostureLaw, CommandMatchesEq23And24ComputedByHand)
+{
+  // v = K1 rho cos(alpha) (eq 23), omega = K2 alpha + K1 cos(alpha) sin(alpha) / alpha (alpha + K3 delta)
+  // (eq 24), seed section III, signs as in posture_law.h (omega > 0 turns left, about +z).
+  // The literals were computed independently of posture_law.cpp, with Python's mpmath at 40 digits
+  // from the double inputs and printed to 17 significant digits:
+  //   from mpmath import mp, mpf, cos, sin; mp.dps = 40
+  //   rho, a, d = map(mpf, (rho, alpha, delta)); v = k1 * rho * cos(a)
+  //   w = k2 * a + k1 * cos(a) * sin(a) / a * (a + k3 * d)
+  // Base gains 2 / 6 / 2, then each gain varied alone (K1 3.5, K2 9.5, K3 0.75), at six alpha != 0:
+  // both signs, |alpha| > pi/2 (reversing), 0.01, 5e-5 (below kSmallAlpha: the Taylor branch), and
+  // alpha + K3 delta = 0 at K3 = 2 (omega = K2 alpha alone).
+  const HandCase cases[] = {
+    { { 2.0, 6.0, 2.0 }, { 0.3, -0.4, 0.7 }, 0.45890531237069306, 4.0592214671445053 },
+    { { 2.0, 6.0, 2.0 }, { 0.05, 0.6, -1.9 }, -0.032328956686350336, -11.174578671757945 },
+    { { 2.0, 6.0, 2.0 }, { 1.2, -2.5, -0.01 }, 2.3998800009999966, -10.079332013359873 },
+    { { 2.0, 6.0, 2.0 }, { 0.8, -3.0, 3.0 }, -1.5839879945607128, 18.279415498198926 },
+    { { 2.0, 6.0, 2.0 }, { 0.02, 1.0, 5.0e-5 }, 0.039999999950000001, 4.0003999933331667 },
+    { { 2.0, 6.0, 2.0 }, { 0.25, 1.3, -2.6 }, -0.42844437668447364, -15.600000000000001 },
+    { { 3.5, 6.0, 2.0 }, { 0.3, -0.4, 0.7 }, 0.80308429664871285, 3.9536375675028845 },
+    { { 3.5, 6.0, 2.0 }, { 0.05, 0.6, -1.9 }, -0.056575674201113087, -11.005512675576404 },
+    { { 3.5, 6.0, 2.0 }, { 1.2, -2.5, -0.01 }, 4.199790001749994, -17.593831023379777 },
+    { { 3.5, 6.0, 2.0 }, { 0.8, -3.0, 3.0 }, -2.7719789904812474, 18.48897712184812 },
+    { { 3.5, 6.0, 2.0 }, { 0.02, 1.0, 5.0e-5 }, 0.069999999912500001, 7.0004749883330417 },
+    { { 3.5, 6.0, 2.0 }, { 0.25, 1.3, -2.6 }, -0.74977765919782887, -15.600000000000001 },
+    { { 2.0, 9.5, 2.0 }, { 0.3, -0.4, 0.7 }, 0.45890531237069306, 6.5092214671445051 },
+    { { 2.0, 9.5, 2.0 }, { 0.05, 0.6, -1.9 }, -0.032328956686350336, -17.824578671757945 },
+    { { 2.0, 9.5, 2.0 }, { 1.2, -2.5, -0.01 }, 2.3998800009999966, -10.114332013359873 },
+    { { 2.0, 9.5, 2.0 }, { 0.8, -3.0, 3.0 }, -1.5839879945607128, 28.779415498198926 },
+    { { 2.0, 9.5, 2.0 }, { 0.02, 1.0, 5.0e-5 }, 0.039999999950000001, 4.0005749933331667 },
+    { { 2.0, 9.5, 2.0 }, { 0.25, 1.3, -2.6 }, -0.42844437668447364, -24.700000000000001 },
+    { { 2.0, 6.0, 0.75 }, { 0.3, -0.4, 0.7 }, 0.45890531237069306, 4.7631141314219769 },
+    { { 2.0, 6.0, 0.75 }, { 0.05, 0.6, -1.9 }, -0.032328956686350336, -10.93305582007003 },
+    { { 2.0, 6.0, 0.75 }, { 1.2, -2.5, -0.01 }, 2.3998800009999966, -3.8297486716932855 },
+    { { 2.0, 6.0, 0.75 }, { 0.8, -3.0, 3.0 }, -1.5839879945607128, 17.930146125450269 },
+    { { 2.0, 6.0, 0.75 }, { 0.02, 1.0, 5.0e-5 }, 0.039999999950000001, 1.5003999974998333 },
+    { { 2.0, 6.0, 0.75 }, { 0.25, 1.3, -2.6 }, -0.42844437668447364, -15.047840840174905 },
+  };
+  for (const HandCase& c : cases)
+  {
+    SCOPED_TRACE("K1 " + std::to_string(c.gains.k1) + " K2 " + std::to_string(c.gains.k2) + " K3 " +
+                 std::to_string(c.gains.k3) + ", rho " + std::to_string(c.errors.rho) + " delta " +
+                 std::to_string(c.errors.delta) + " alpha " + std::to_string(c.errors.alpha));
+    const BodyVelocity body = PostureLaw(c.gains).command(c.errors);
+    EXPECT_NEAR(body.v, c.v, kHandTolerance);
+    EXPECT_NEAR(body.omega, c.omega, kHandTolerance);
+  }
 }
 
 TEST(PostureLaw, LyapunovDecreasesOnGridAroundGoalOrientationZero)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const Pose2D goal{ 0.0, 0.0, 0.0 };
   for (const Pose2D& start : startGrid(goal))
   {
@@ -250,7 +326,7 @@ TEST(PostureLaw, LyapunovDecreasesOnGridAroundGoalOrientationZero)
 
 TEST(PostureLaw, LyapunovDecreasesOnGridWithWheelSpeedLimitAndAnyGoal)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   for (const Pose2D& goal : { Pose2D{ 0.0, 0.0, 0.0 }, Pose2D{ 0.4, -0.3, 2.0 }, Pose2D{ -1.0, 0.5, M_PI } })
   {
     for (const Pose2D& start : startGrid(goal))
@@ -272,7 +348,7 @@ TEST(PostureLaw, LyapunovDecreasesWithOtherGains)
 
 TEST(PostureLaw, MirroredStartsGiveMirroredCommands)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const Pose2D goal{ 0.0, 0.0, 0.0 };
   for (double x = -1.0; x <= 1.0; x += 0.25)
   {
@@ -294,8 +370,8 @@ TEST(PostureLaw, MirroredStartsGiveMirroredCommands)
         const BodyVelocity cm = law.command(m);
         EXPECT_NEAR(cm.v, c.v, kExact) << describe(start);
         EXPECT_NEAR(cm.omega, -c.omega, kExact) << describe(start);
-        const WheelCommand w = limitWheelSpeeds(c, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
-        const WheelCommand wm = limitWheelSpeeds(cm, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
+        const WheelCommand w = limitWheelSpeeds(c, wheelRadius(), wheelSeparation(), maxWheelSpeed());
+        const WheelCommand wm = limitWheelSpeeds(cm, wheelRadius(), wheelSeparation(), maxWheelSpeed());
         EXPECT_NEAR(wm.wheels.right, w.wheels.left, kExact);
         EXPECT_NEAR(wm.wheels.left, w.wheels.right, kExact);
       }
@@ -305,13 +381,13 @@ TEST(PostureLaw, MirroredStartsGiveMirroredCommands)
 
 TEST(PostureLaw, PaperCaseAStartsInReverse)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const Pose2D origin{ 0.0, 0.0, 0.0 };
   const Pose2D a{ -0.1, 0.1, 0.0 };
   const BodyVelocity first = law.command(postureErrors(origin, a));
   EXPECT_LT(first.v, 0.0);
   EXPECT_GT(first.omega, 0.0);  // turning left, towards +y, while backing
-  const WheelCommand wheels = limitWheelSpeeds(first, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
+  const WheelCommand wheels = limitWheelSpeeds(first, wheelRadius(), wheelSeparation(), maxWheelSpeed());
   EXPECT_LT(wheels.body.v, 0.0);
 
   // The closed loop from the origin reaches A with orientation 0.
@@ -329,7 +405,7 @@ TEST(PostureLaw, PaperCaseAStartsInReverse)
 
 TEST(PostureLaw, PaperPointsBAndCStartForward)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   EXPECT_GT(law.command(postureErrors({ 0, 0, 0 }, { 0.1, 0.1, 0.0 })).v, 0.0);
   EXPECT_GT(law.command(postureErrors({ 0, 0, 0 }, { 0.1, -0.1, 0.0 })).v, 0.0);
   EXPECT_LT(law.command(postureErrors({ 0, 0, 0 }, { -0.1, -0.1, 0.0 })).v, 0.0);
@@ -337,7 +413,7 @@ TEST(PostureLaw, PaperPointsBAndCStartForward)
 
 TEST(PostureLaw, GoalOrientationIsTheRotatedProblem)
 {
-  const PostureLaw law(kDefaultGains);
+  const PostureLaw law(defaultGains());
   const Pose2D goal{ 0.7, -0.4, 2.2 };
   const Pose2D origin_goal{ 0.0, 0.0, 0.0 };
   // Robot pose expressed in the goal's frame.
@@ -359,12 +435,14 @@ TEST(PostureLaw, GoalOrientationIsTheRotatedProblem)
     EXPECT_NEAR(c.omega, r.omega, 1e-9) << describe(start);
   }
 
-  // The same motion: integrate both problems and compare in the goal frame.
+  // The same motion: integrate both problems and compare in the goal frame, until the robot is so
+  // close to the goal that the coordinates no longer resolve delta (kRelativeRhoFloor).
   Pose2D robot{ 0.2, 0.5, -0.4 };
   Pose2D rotated = toGoalFrame(robot);
   const Controller controller = wheelLimited(law, goal);
   const Controller rotated_controller = wheelLimited(law, origin_goal);
-  for (int i = 0; i < 5000; ++i)
+  const double rho_floor = kRelativeRhoFloor * std::max(std::abs(goal.x), std::abs(goal.y));
+  for (int i = 0; i < 5000 && postureErrors(robot, goal).rho >= rho_floor; ++i)
   {
     robot = stepAcrossSwitches(robot, controller, goal, kStep);
     rotated = stepAcrossSwitches(rotated, rotated_controller, origin_goal, kStep);
@@ -403,14 +481,14 @@ TEST(WheelSpeeds, ScalingKeepsCurvature)
     for (double omega : rates)
     {
       const BodyVelocity body{ v, omega };
-      const WheelCommand c = limitWheelSpeeds(body, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
-      const WheelSpeeds raw = diffbot_sim::wheelSpeedsFromBody(body, kWheelRadius, kWheelSeparation);
+      const WheelCommand c = limitWheelSpeeds(body, wheelRadius(), wheelSeparation(), maxWheelSpeed());
+      const WheelSpeeds raw = diffbot_sim::wheelSpeedsFromBody(body, wheelRadius(), wheelSeparation());
       const double largest = std::max(std::abs(raw.right), std::abs(raw.left));
       const double peak = std::max(std::abs(c.wheels.right), std::abs(c.wheels.left));
-      EXPECT_LE(peak, kMaxWheelSpeed * (1.0 + 1e-12));
-      if (largest > kMaxWheelSpeed)
+      EXPECT_LE(peak, maxWheelSpeed() * (1.0 + 1e-12));
+      if (largest > maxWheelSpeed())
       {
-        EXPECT_NEAR(peak, kMaxWheelSpeed, 1e-12);  // the faster wheel at the limit
+        EXPECT_NEAR(peak, maxWheelSpeed(), 1e-12);  // the faster wheel at the limit
         EXPECT_LT(c.scale, 1.0);
       }
       else
@@ -424,7 +502,7 @@ TEST(WheelSpeeds, ScalingKeepsCurvature)
       EXPECT_NEAR(c.body.v, c.scale * v, kExact);
       EXPECT_NEAR(c.body.omega, c.scale * omega, kExact);
       // The wheel speeds give back the body velocity (eq 4).
-      const BodyVelocity back = diffbot_sim::bodyFromWheelSpeeds(c.wheels, kWheelRadius, kWheelSeparation);
+      const BodyVelocity back = diffbot_sim::bodyFromWheelSpeeds(c.wheels, wheelRadius(), wheelSeparation());
       EXPECT_NEAR(back.v, c.body.v, 1e-12);
       EXPECT_NEAR(back.omega, c.body.omega, 1e-12);
     }
@@ -437,12 +515,12 @@ TEST(WheelSpeeds, NonFiniteInputGivesZero)
   const double inf = std::numeric_limits<double>::infinity();
   for (const BodyVelocity& body : { BodyVelocity{ nan, 0.0 }, BodyVelocity{ 0.0, inf } })
   {
-    const WheelCommand c = limitWheelSpeeds(body, kWheelRadius, kWheelSeparation, kMaxWheelSpeed);
+    const WheelCommand c = limitWheelSpeeds(body, wheelRadius(), wheelSeparation(), maxWheelSpeed());
     EXPECT_EQ(c.wheels.right, 0.0);
     EXPECT_EQ(c.wheels.left, 0.0);
     EXPECT_EQ(c.body.v, 0.0);
   }
-  EXPECT_EQ(limitWheelSpeeds({ 0.1, 0.1 }, kWheelRadius, kWheelSeparation, 0.0).wheels.right, 0.0);
+  EXPECT_EQ(limitWheelSpeeds({ 0.1, 0.1 }, wheelRadius(), wheelSeparation(), 0.0).wheels.right, 0.0);
 }
 
 TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
@@ -454,7 +532,7 @@ TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
   {
     for (double bad : bad_values)
     {
-      PostureGains gains = kDefaultGains;
+      PostureGains gains = defaultGains();
       (which == 0 ? gains.k1 : which == 1 ? gains.k2 : gains.k3) = bad;
       const std::string error = gains.validate();
       EXPECT_NE(error.find(std::string("'") + names[which] + "'"), std::string::npos) << error;
@@ -467,16 +545,20 @@ TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
       {
         EXPECT_NE(std::string(e.what()).find(names[which]), std::string::npos) << e.what();
       }
-      PostureLaw law(kDefaultGains);
+      PostureLaw law(defaultGains());
       EXPECT_FALSE(law.setGains(gains).empty());
-      EXPECT_EQ(law.gains().k1, kDefaultGains.k1);
-      EXPECT_EQ(law.gains().k2, kDefaultGains.k2);
-      EXPECT_EQ(law.gains().k3, kDefaultGains.k3);
+      EXPECT_EQ(law.gains().k1, defaultGains().k1);
+      EXPECT_EQ(law.gains().k2, defaultGains().k2);
+      EXPECT_EQ(law.gains().k3, defaultGains().k3);
     }
   }
-  PostureLaw law(kDefaultGains);
-  EXPECT_TRUE(law.setGains({ 2.0, 4.0, 1.0 }).empty());
-  EXPECT_EQ(law.gains().k1, 2.0);
+  // Valid gains, each different from the shipped ones, replace all three.
+  PostureLaw law(defaultGains());
+  const PostureGains other{ defaultGains().k1 + 1.0, defaultGains().k2 + 1.0, defaultGains().k3 + 1.0 };
+  EXPECT_TRUE(law.setGains(other).empty());
+  EXPECT_EQ(law.gains().k1, other.k1);
+  EXPECT_EQ(law.gains().k2, other.k2);
+  EXPECT_EQ(law.gains().k3, other.k3);
 }
 
 }  // namespace
@@ -485,5 +567,6 @@ TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
 int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
+  testing::AddGlobalTestEnvironment(new diffbot_control::test::ShippedConfigEnvironment);
   return RUN_ALL_TESTS();
 }
