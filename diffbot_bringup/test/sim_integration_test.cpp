@@ -44,11 +44,6 @@ constexpr double kLastWheelRef = 3.0;
 constexpr double kBrakingTime = 0.09;
 /// Stamps that must be equal (whole odom periods, printed with nanosecond resolution) [s, sim].
 constexpr double kStampTolerance = 1e-6;
-/// The simulator computes a command's age as the difference of two floating-point sim times; at
-/// exactly command_timeout it can round just below it (for commands taken at e.g. 7.52 s or 15.54 s,
-/// about 1 % of the period boundaries below 30 s), and the watchdog then acts one odom period later.
-/// So it acts within this many odom periods after command_timeout [-].
-constexpr double kWatchdogRoundingPeriods = 1.0;
 /// Delay from stamping the last command (with the test's clock) to the simulator taking it, at the
 /// launch's realtime_factor 5: the test's /clock lags by up to one odom period, plus the transport
 /// and the simulator's next pass over its callbacks. Measured: 0 or 1 odom period (10 runs, load
@@ -234,12 +229,11 @@ TEST_F(SimIntegration, WatchdogStopsTheRobotWhenCommandsStop)
               (stopped->stamp - fired).toSec(), command_timeout_);
 
   // On the simulator's stamps: the watchdog fires when the command's age reaches command_timeout
-  // (a command is fresh while younger; within kWatchdogRoundingPeriods), and braking takes exactly
+  // exactly (a command is fresh while younger; ages are whole steps), and braking takes exactly
   // kBrakingTime.
   const double watchdog_after = (fired - taken).toSec();  // [s, sim]
   EXPECT_GE(watchdog_after, command_timeout_ - kStampTolerance) << "watchdog before command_timeout";
-  EXPECT_LE(watchdog_after, command_timeout_ + kWatchdogRoundingPeriods * period + kStampTolerance)
-      << "watchdog later than command_timeout";
+  EXPECT_LE(watchdog_after, command_timeout_ + kStampTolerance) << "watchdog later than command_timeout";
   EXPECT_NEAR((stopped->stamp - fired).toSec(), kBrakingTime, kStampTolerance) << "braking time";
   // Against the test's clock: taken at or after its stamp, within kCommandLatency; so the robot is
   // at rest within the timeout plus the braking time plus one period (and the latency).
@@ -247,7 +241,7 @@ TEST_F(SimIntegration, WatchdogStopsTheRobotWhenCommandsStop)
   EXPECT_LE((taken - last.header.stamp).toSec(), kCommandLatency) << "the simulator took the command late";
   const double at_rest = (stopped->stamp - last.header.stamp).toSec();  // [s, sim]
   EXPECT_GE(at_rest, command_timeout_ + kBrakingTime - kStampTolerance) << "stopped before the watchdog should act";
-  EXPECT_LE(at_rest, command_timeout_ + kBrakingTime + kWatchdogRoundingPeriods * period + kCommandLatency)
+  EXPECT_LE(at_rest, command_timeout_ + kBrakingTime + kCommandLatency)
       << "watchdog too slow";
 }
 

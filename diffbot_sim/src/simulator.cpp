@@ -11,6 +11,8 @@ namespace
 {
 /// Largest relative mismatch accepted for physics_rate / odom_rate being an integer [-].
 constexpr double kRateRatioTolerance = 1e-9;
+/// command_timeout within this many steps of a whole number of steps is that number [steps].
+constexpr double kStepRounding = 1e-6;
 
 /// True when numerator / denominator is an integer >= 1 (both > 0).
 bool isIntegerMultiple(double numerator, double denominator)
@@ -83,6 +85,8 @@ Simulator::Simulator(const ModelParams& params, const SimSettings& settings) : m
   }
   dt_ = 1.0 / settings_.physics_rate;
   steps_per_period_ = settings_.stepsPerPeriod();
+  // A timeout that is a whole number of steps (to rounding) is that number, not one more.
+  timeout_steps_ = static_cast<std::uint64_t>(std::ceil(settings_.command_timeout * settings_.physics_rate - kStepRounding));
 }
 
 bool Simulator::commandWheels(const WheelSpeeds& reference)
@@ -92,7 +96,7 @@ bool Simulator::commandWheels(const WheelSpeeds& reference)
     return false;
   }
   command_ = reference;
-  command_time_ = time();
+  command_step_ = steps_;
   has_command_ = true;
   applyWatchdog();
   return true;
@@ -105,7 +109,7 @@ CommandResult Simulator::commandWheels(const WheelSpeeds& reference, const std::
     return CommandResult::kNonFinite;
   }
   forgetOldSources();
-  source_times_[source] = time();
+  source_steps_[source] = steps_;
   if (conflict())
   {
     clearCommand();
@@ -117,18 +121,18 @@ CommandResult Simulator::commandWheels(const WheelSpeeds& reference, const std::
 
 void Simulator::forgetOldSources()
 {
-  for (auto it = source_times_.begin(); it != source_times_.end();)
+  for (auto it = source_steps_.begin(); it != source_steps_.end();)
   {
-    it = (time() - it->second >= settings_.command_timeout) ? source_times_.erase(it) : std::next(it);
+    it = fresh(it->second) ? std::next(it) : source_steps_.erase(it);
   }
 }
 
 bool Simulator::conflict() const
 {
   size_t recent = 0;
-  for (const auto& entry : source_times_)
+  for (const auto& entry : source_steps_)
   {
-    recent += (time() - entry.second < settings_.command_timeout) ? 1 : 0;
+    recent += fresh(entry.second) ? 1 : 0;
   }
   return recent > 1;
 }
@@ -136,9 +140,9 @@ bool Simulator::conflict() const
 std::string Simulator::recentSources() const
 {
   std::string names;
-  for (const auto& entry : source_times_)
+  for (const auto& entry : source_steps_)
   {
-    if (time() - entry.second < settings_.command_timeout)
+    if (fresh(entry.second))
     {
       names += (names.empty() ? "" : ", ") + entry.first;
     }
@@ -171,9 +175,9 @@ void Simulator::clearCommand()
 
 void Simulator::applyWatchdog()
 {
-  const bool fresh = has_command_ && (time() - command_time_) < settings_.command_timeout;
-  watchdog_active_ = !fresh;
-  model_.setWheelReferences(fresh ? command_ : WheelSpeeds{});
+  const bool commanded = has_command_ && fresh(command_step_);
+  watchdog_active_ = !commanded;
+  model_.setWheelReferences(commanded ? command_ : WheelSpeeds{});
 }
 
 void Simulator::advancePeriod()
@@ -202,7 +206,7 @@ void Simulator::reset()
 {
   model_.reset();
   clearCommand();
-  source_times_.clear();
+  source_steps_.clear();
 }
 
 }  // namespace diffbot_sim

@@ -207,6 +207,33 @@ TEST(Simulator, WatchdogZeroesTheReferencesAndTheRobotBrakesToRest)
   EXPECT_NEAR(sim.model().state().v, p.wheel_radius * kRef, kSpeedTol);
 }
 
+TEST(Simulator, WatchdogActsAtTheTimeoutWhateverTheTimeOfTheCommand)
+{
+  // The age is counted in steps: as a difference of two times in seconds, a command taken at
+  // 7.52 s or 15.54 s (about one period boundary in a hundred below 30 s) was 0.4999999999999989 s
+  // old after 50 periods, and the watchdog acted one period late. Every period boundary of the
+  // first 30 s gets a command: simulator `phase` takes one at phase, phase + 51, phase + 102, ...
+  const SimSettings settings = defaultSettings();
+  const long timeout_periods = std::lround(settings.command_timeout * settings.odom_rate);  // 50
+  const long cycle = timeout_periods + 1;  // command, 50 periods, one more
+  constexpr long kCommandPeriods = 3000;   // 30 s
+  for (long phase = 0; phase < cycle; ++phase)
+  {
+    Simulator sim(defaultParams(), settings);
+    advance(sim, phase);
+    for (long period = phase; period < kCommandPeriods; period += cycle)
+    {
+      ASSERT_TRUE(sim.commandWheels({ 1.0, 1.0 }));
+      advance(sim, timeout_periods - 1);
+      ASSERT_FALSE(sim.watchdogActive()) << "command at period " << period << ": watchdog one period early";
+      advance(sim, 1);
+      ASSERT_TRUE(sim.watchdogActive()) << "command at period " << period << " (" << period / settings.odom_rate
+                                        << " s): no watchdog after command_timeout (age " << sim.commandAge() << " s)";
+      advance(sim, 1);
+    }
+  }
+}
+
 TEST(Simulator, RepeatedCommandsKeepTheWatchdogQuiet)
 {
   const SimSettings settings = defaultSettings();

@@ -111,7 +111,7 @@ public:
   bool watchdogActive() const { return watchdog_active_; }
 
   /// \brief Age of the last accepted command [s], or a negative value when there is none.
-  double commandAge() const { return has_command_ ? time() - command_time_ : -1.0; }
+  double commandAge() const { return has_command_ ? static_cast<double>(steps_ - command_step_) * dt_ : -1.0; }
 
   /// \brief Teleports the robot (at rest, command cleared). \return false when a value is not finite.
   bool setPose(double x, double y, double phi);
@@ -131,6 +131,9 @@ public:
 private:
   void applyWatchdog();
   void forgetOldSources();
+  /// True while a command given at `step` is younger than command_timeout. Ages are counted in
+  /// whole steps: a difference of two times in seconds can round below the timeout for one period.
+  bool fresh(std::uint64_t step) const { return steps_ - step < timeout_steps_; }
 
   DiffDriveModel model_;
   SimSettings settings_;
@@ -138,11 +141,12 @@ private:
   int steps_per_period_;
   std::uint64_t steps_ = 0;
   std::uint64_t periods_ = 0;
+  std::uint64_t timeout_steps_ = 0;  ///< command_timeout in whole physics steps, rounded up [steps]
   bool has_command_ = false;
-  double command_time_ = 0.0;
+  std::uint64_t command_step_ = 0;   ///< step at which the last command was accepted [steps]
   WheelSpeeds command_;
   bool watchdog_active_ = true;
-  std::map<std::string, double> source_times_;  // last command time per source [s, sim]
+  std::map<std::string, std::uint64_t> source_steps_;  // step of the last command per source [steps]
 };
 
 }  // namespace diffbot_sim
