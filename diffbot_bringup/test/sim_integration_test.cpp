@@ -236,7 +236,7 @@ TEST_F(SimIntegration, WatchdogStopsTheRobotWhenCommandsStop)
   EXPECT_LE(watchdog_after, command_timeout_ + kStampTolerance) << "watchdog later than command_timeout";
   EXPECT_NEAR((stopped->stamp - fired).toSec(), kBrakingTime, kStampTolerance) << "braking time";
   // Against the test's clock: taken at or after its stamp, within kCommandLatency; so the robot is
-  // at rest within the timeout plus the braking time plus one period (and the latency).
+  // at rest within the timeout plus the braking time (plus the latency).
   EXPECT_GE((taken - last.header.stamp).toSec(), -kStampTolerance) << "taken before it was sent";
   EXPECT_LE((taken - last.header.stamp).toSec(), kCommandLatency) << "the simulator took the command late";
   const double at_rest = (stopped->stamp - last.header.stamp).toSec();  // [s, sim]
