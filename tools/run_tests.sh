@@ -56,6 +56,15 @@ mkdir -p "$results/rosdep"
   "$results/rosdep/rosdep_keys.xml"
 expect_result rosdep/rosdep_keys.xml "rosdep keys"
 
+# The build's cached environment (catkin_generated/setup_cached.sh, which every test runs in) is
+# written when CMake configures; after the workspace's first build it lacks the devel space's
+# Python path, and Python nodes of the tests could not import diffbot_msgs. Configure once more,
+# in the sourced environment (catkin_make does the same).
+if ! (cd "$build" && cmake . >"$ws/cmake_reconfigure.log" 2>&1); then
+  echo "tests: cmake reconfigure FAILED (log: $ws/cmake_reconfigure.log)"
+  junit build/cmake_reconfigure.xml build cmake_reconfigure failed "cmake . in $build failed" "$ws/cmake_reconfigure.log"
+fi
+
 # 2. The test executables. -k: what builds still runs; what does not is named here and has no
 #    result below, which the summary reports as well.
 build_log="$ws/tests_build.log"

@@ -57,6 +57,16 @@ def wait_for(condition, timeout):
     return False
 
 
+def stop(process, signum):
+    """Sends signum and waits for the process; kills it when it does not end in STARTUP_TIMEOUT."""
+    process.send_signal(signum)
+    try:
+        process.wait(timeout=STARTUP_TIMEOUT)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+
+
 def snapshot(master):
     """Everything a master holds: parameter names, publishers, subscribers, services, nodes."""
     _, _, names = master.getParamNames(CALLER)
@@ -171,11 +181,11 @@ class KeepsToItself(unittest.TestCase):
             after = snapshot(master)
             self.assertEqual(after, before, 'the user\'s master changed')
         finally:
+            # SIGINT for the recorder (its handler writes what it saw); SIGTERM for the master, since
+            # a process started from a background job ignores SIGINT. Killed if either hangs.
             if recorder is not None:
-                recorder.send_signal(signal.SIGINT)
-                recorder.wait(timeout=STARTUP_TIMEOUT)
-            master_proc.send_signal(signal.SIGINT)
-            master_proc.wait(timeout=STARTUP_TIMEOUT)
+                stop(recorder, signal.SIGINT)
+            stop(master_proc, signal.SIGTERM)
         seen = json.loads(record.read_text())
         self.assertNotIn('/clock', seen['counts'], f'the recorder received /clock: {seen}')
         self.assertGreater(seen['polls'], 0, 'the recorder never looked at the master')
@@ -190,9 +200,9 @@ def run_recorder(out):
     def count(topic):
         return lambda _msg: counts.__setitem__(topic, counts.get(topic, 0) + 1)
     subscribers['/clock'] = rospy.Subscriber('/clock', rospy.AnyMsg, count('/clock'))
-    stop = []
-    signal.signal(signal.SIGINT, lambda *_: stop.append(True))
-    while not stop:
+    stopping = []
+    signal.signal(signal.SIGINT, lambda *_: stopping.append(True))
+    while not stopping:
         try:
             for topic, _ in rospy.get_published_topics():
                 if topic not in subscribers:
