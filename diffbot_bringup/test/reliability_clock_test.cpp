@@ -384,6 +384,10 @@ TEST_F(FollowerJump, OdometryAndTfResumeOnTheNewTimelineWithAWarning)
   ASSERT_FALSE(transforms_.empty()) << "no TF on the first timeline";
   const ros::Time last_before = odoms_.back().header.stamp;
   EXPECT_GE(last_before, fromNs(start + span) - period) << "the follower fell behind the clock";
+  // The simulator sends each period's TF after its odometry, on another connection: wait for the
+  // TF of the last period, so that nothing of the first timeline is still in flight at the jump.
+  ASSERT_TRUE(waitFor([&] { return transforms_.back().header.stamp >= last_before; }, kWallTimeout))
+      << "no TF stamped " << last_before << ", the last odometry's stamp";
   EXPECT_EQ(jumpWarnings(), 0u);
   expectIncreasing(odoms_, 0, "odom");
   expectIncreasing(transforms_, 0, "TF");
