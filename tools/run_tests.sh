@@ -82,8 +82,12 @@ else
 fi
 
 # 3. gtests and rostests, one at a time (rostests start masters and time-critical nodes).
-#    Results are read from the XML below, not from make's status (a failing test fails make).
-make -C "$build" -k -j1 run_tests >"$ws/test.log" 2>&1
+#    Each registered test by its own target run_tests_<package>_<type>_<name>, which needs only its
+#    own executable: catkin's run_tests first builds every test, so one test that does not compile
+#    would keep all the others from running. Results are read from the XML below, not from make's
+#    status (a failing test fails make).
+mapfile -t registered < <(/usr/bin/python3 "$root/tools/summarize_results.py" --list-registered "$build")
+make -C "$build" -k -j1 "${registered[@]/#/run_tests_}" >"$ws/test.log" 2>&1
 echo "gtests and rostests: log in $ws/test.log"
 
 # 4. The summariser's own tests on synthetic result folders.

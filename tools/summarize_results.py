@@ -2,6 +2,8 @@
 """Counts the test cases of a results folder and prints "N passed, N failed, N skipped".
 
     summarize_results.py <results_dir> [--ctest <catkin build dir>] [--expect <file>]
+    summarize_results.py --list-registered <catkin build dir>   the registered tests, a line each
+                                                                 (run_tests_<line> runs one)
 
 What counts:
 - every <testcase> of every XML file under results_dir once: failed when it holds <failure> or
@@ -171,6 +173,12 @@ def summarize(results_dir, ctest_dir=None, expect_file=None):
 
 
 def main(argv=None):
+    if argv is None:
+        argv = sys.argv[1:]
+    if len(argv) == 2 and argv[0] == '--list-registered':
+        for _, label in expected_from_ctest(argv[1]):
+            print(label)
+        return 0
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('results_dir')
     parser.add_argument('--ctest', help='catkin build folder: every registered test must have a result')

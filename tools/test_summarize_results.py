@@ -145,6 +145,17 @@ class SummaryTest(unittest.TestCase):
         self.assertEqual(lines[-1], '2 passed, 1 failed, 0 skipped')
         self.assertTrue(any(line.startswith('FAILED: pkg_gtest_test_b: no result') for line in lines), lines)
 
+    def test_list_registered_names_the_run_targets(self):
+        (self.dir / 'CTestTestfile.cmake').write_text(
+            'add_test(_ctest_pkg_rostest_test_a.test "/b/env.sh" "/usr/bin/python3" '
+            '"/usr/share/catkin/cmake/test/run_tests.py" "/r/pkg/rostest-test_a.xml" "--return-code" "rostest a")\n'
+            'set_tests_properties(_ctest_pkg_rostest_test_a.test PROPERTIES X "y")\n')
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            rc = summarize_results.main(['--list-registered', str(self.dir)])
+        self.assertEqual(rc, 0)
+        self.assertEqual(out.getvalue().splitlines(), ['pkg_rostest_test_a.test'])
+
     def test_expect_file_with_cases(self):
         self.write('two/two.xml', junit.render('two', [('a', 'passed', '1', '', '', ''),
                                                        ('b', 'skipped', '0', 'no tun', '', '')]))
