@@ -62,6 +62,19 @@ def _case_state(case):
     return 'passed', ''
 
 
+FAILURE_TEXT_CHARS = 200  # of a failure's message shown on its FAILED line [characters]
+
+
+def _failure_text(case):
+    """': <first line of the failure message>' (the file a build error names, say), or ''."""
+    element = case.find('failure')
+    if element is None:
+        element = case.find('error')
+    text = (element.get('message') or element.text or '').strip() if element is not None else ''
+    first = text.splitlines()[0] if text else ''
+    return f': {first[:FAILURE_TEXT_CHARS]}' if first else ''
+
+
 def _parse(path):
     """The root element of an XML file, or the error text."""
     try:
@@ -91,7 +104,7 @@ def _count_file(path, results_dir, summary):
                 _check_rostest_node(case, path, results_dir, summary)
             continue
         if state == 'failed':
-            summary.fail(label)
+            summary.fail(label + _failure_text(case))
         elif state == 'skipped':
             summary.skipped.append(label + (f' ({reason})' if reason else ''))
         else:

@@ -69,7 +69,7 @@ class SummaryTest(unittest.TestCase):
         rc, lines = self.run_main()
         self.assertEqual(rc, 1)
         self.assertEqual(lines[-1], '1 passed, 1 failed, 0 skipped')
-        self.assertIn('FAILED: pkg/gtest-a.xml: S.b', lines)
+        self.assertIn('FAILED: pkg/gtest-a.xml: S.b: x != y', lines)
 
     def test_zero_case_suite_fails(self):
         self.write('pkg/gtest-a.xml', GTEST_PASS)
@@ -186,6 +186,15 @@ class SummaryTest(unittest.TestCase):
             self.assertEqual(len(summary.failures), 1)
             self.assertEqual(summary.skipped, ['out.xml: suite.s (no clang)'])
             self.assertIn('bold', out.read_text())
+
+    def test_failed_build_case_names_the_file(self):
+        self.write('build/tests_build.xml', junit.render('build', [
+            ('tests', 'failed', '0', "the tests' build failed in pkg/test/test_a.cpp (targets: test_a)", '', '')]))
+        self.write('pkg/gtest-b.xml', GTEST_PASS)
+        rc, lines = self.run_main()
+        self.assertEqual(rc, 1)
+        self.assertIn("FAILED: build/tests_build.xml: build.tests: the tests' build failed in pkg/test/test_a.cpp "
+                      "(targets: test_a)", lines)
 
     def test_junit_refuses_a_bad_state(self):
         with self.assertRaises(ValueError):
