@@ -11,9 +11,9 @@ find_package(catkin REQUIRED COMPONENTS
   diagnostic_msgs
   diagnostic_updater
   diffbot_msgs
-  diffbot_sim
   dynamic_reconfigure
   geometry_msgs
+  move_base_msgs
   nav_msgs
   nodelet
   pluginlib
@@ -34,9 +34,9 @@ catkin_package(
     diagnostic_msgs
     diagnostic_updater
     diffbot_msgs
-    diffbot_sim
     dynamic_reconfigure
     geometry_msgs
+    move_base_msgs
     nav_msgs
     nodelet
     pluginlib
@@ -48,18 +48,12 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-# The law library is ROS-free: from diffbot_sim it needs only the model library diffbot_sim_core
-# (eq 2-3, wrapAngle), not diffbot_sim_params (which brings roscpp).
-set(diffbot_sim_core_libraries ${diffbot_sim_LIBRARIES})
-list(FILTER diffbot_sim_core_libraries INCLUDE REGEX "diffbot_sim_core")
-
-# ROS-free posture law (eq 17-24), goal validation and parameter checks.
+# ROS-free posture law (eq 17-24), velocity limits and parameter checks. From diffbot_msgs it uses
+# only the header-only, ROS-free diffbot_msgs/planar.h (poses, eq 2-4, angle wrapping, pose checks).
 add_library(${PROJECT_NAME}_core
   src/controller_params.cpp
-  src/goal_check.cpp
   src/posture_law.cpp
 )
-target_link_libraries(${PROJECT_NAME}_core ${diffbot_sim_core_libraries})
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
 # The ROS node: topics, action, tf2, dynamic_reconfigure around the law.
@@ -84,30 +78,45 @@ install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  # The tests of "the default robot and gains" read them from the one file that defines them,
-  # diffbot_bringup/config/diffbot.yaml (test/shipped_config.h, yaml-cpp). Only its path is used:
-  # a dependency on diffbot_bringup would be a cycle (diffbot_bringup runs this package's node).
+  # The tests of "the default gains" read them from the file that defines them,
+  # config/posture_controller.yaml, and the wheel geometry from the default robot's YAML,
+  # diffbot_bringup/config/diffbot.yaml (test/shipped_config.h, yaml-cpp). Only that file's path is
+  # used (a dependency on diffbot_bringup would be a cycle: it runs this package's node). In a
+  # workspace of diffbot_msgs and diffbot_control alone, the geometry comes from
+  # config/turtlebot3_burger.yaml, the same r and L.
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+  set(DIFFBOT_CONTROLLER_YAML "${PROJECT_SOURCE_DIR}/config/posture_controller.yaml")
   set(DIFFBOT_SHIPPED_YAML "${PROJECT_SOURCE_DIR}/../diffbot_bringup/config/diffbot.yaml")
+  if(NOT EXISTS "${DIFFBOT_SHIPPED_YAML}")
+    set(DIFFBOT_SHIPPED_YAML "${PROJECT_SOURCE_DIR}/config/turtlebot3_burger.yaml")
+  endif()
 
   # Unit tests of the law (no ROS master).
   catkin_add_gtest(test_posture_law test/test_posture_law.cpp)
   target_link_libraries(test_posture_law ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
   target_include_directories(test_posture_law SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
-  target_compile_definitions(test_posture_law PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}")
+  target_compile_definitions(test_posture_law PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
+    DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
 
-  catkin_add_gtest(test_goal_check test/test_goal_check.cpp)
-  target_link_libraries(test_goal_check ${PROJECT_NAME}_core)
-
-  # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS.
-  catkin_add_gtest(test_closed_loop_model test/test_closed_loop_model.cpp)
-  target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_core_libraries}
-    ${YAML_CPP_LIBRARIES})
-  target_include_directories(test_closed_loop_model SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
-  target_compile_definitions(test_closed_loop_model PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}")
+  # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS: only where
+  # diffbot_sim is in the workspace (a test dependency; the controller itself does not need it).
+  find_package(diffbot_sim QUIET)
+  if(diffbot_sim_FOUND)
+    set(diffbot_sim_core_libraries ${diffbot_sim_LIBRARIES})
+    list(FILTER diffbot_sim_core_libraries INCLUDE REGEX "diffbot_sim_core")
+    catkin_add_gtest(test_closed_loop_model test/test_closed_loop_model.cpp)
+    target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_core_libraries}
+      ${YAML_CPP_LIBRARIES})
+    target_include_directories(test_closed_loop_model SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS} ${diffbot_sim_INCLUDE_DIRS})
+    target_compile_definitions(test_closed_loop_model PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
+      DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
+  else()
+    message(STATUS "diffbot_sim not in the workspace: test_closed_loop_model is not built")
+  endif()
 
   # The node alone against a fake clock and odometry published by the test.
   find_package(rostest REQUIRED)

@@ -24,9 +24,24 @@ generate_messages(DEPENDENCIES
   std_msgs
 )
 
-catkin_package(CATKIN_DEPENDS
+# include/diffbot_msgs: header-only helpers on the messages' quantities (planar.h, ROS-free) and the
+# parameter reader of every node (param_reader.h, roscpp), as sensor_msgs ships image_encodings.h.
+catkin_package(
+  INCLUDE_DIRS include
+  CATKIN_DEPENDS
   actionlib_msgs
   geometry_msgs
   message_runtime
   std_msgs
 )
+
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+  FILES_MATCHING PATTERN "*.h"
+)
+
+if(CATKIN_ENABLE_TESTING)
+  # The ROS-free helpers of include/diffbot_msgs/planar.h (no ROS master).
+  include_directories(include)
+  catkin_add_gtest(test_planar test/test_planar.cpp)
+endif()

@@ -74,7 +74,7 @@ mkdir -p "$work"
 work="$(cd "$work" && pwd)"
 
 launch_dir="$root/diffbot_bringup/test/two_host"
-config="$root/diffbot_bringup/config/diffbot.yaml"
+controller_config="$root/diffbot_control/config/posture_controller.yaml"  # the tolerances
 # Names unique to this run (interface names have at most 15 characters).
 ns_a="dbth$$a"
 ns_b="dbth$$b"
@@ -253,7 +253,7 @@ start() {
 }
 
 # Checks a results directory; prints one line, exit 0 when it passes.
-#   check_results <dir> identical <reference dir> | check_results <dir> tolerance <diffbot.yaml>
+#   check_results <dir> identical <reference dir> | check_results <dir> tolerance <posture_controller.yaml>
 check_results() {
   /usr/bin/python3 - "$@" <<'PY'
 import csv, filecmp, math, os, sys
@@ -452,7 +452,7 @@ run_case() {
   [ -z "$link_line" ] || details[$current]+=$'\n'"link (host B -> host A, $probe_count UDP datagrams): $link_line"
   [ -z "$relay_counters" ] || details[$current]+=$'\n'"$relay_counters"
   if [ "${status[$current]:-}" != failed ]; then
-    local against="$config"
+    local against="$controller_config"
     [ "$mode" = tolerance ] || against="$work/reference/results"
     if verdict="$(check_results "$results" "$mode" "$against")"; then
       status[$current]=passed
@@ -528,7 +528,7 @@ in_host "$ns_a" 127.0.0.1 "http://127.0.0.1:$ref_port" "$work/reference/ros" \
   </dev/null >"$work/reference/reference.log" 2>&1
 ref_rc=$?
 stop_namespace_processes
-ref_verdict="$(check_results "$work/reference/results" tolerance "$config")"
+ref_verdict="$(check_results "$work/reference/results" tolerance "$controller_config")"
 ref_ok=$?
 log "reference (four_points.launch on host A alone, lockstep): $(elapsed "$t0") s wall, exit $ref_rc; $ref_verdict"
 

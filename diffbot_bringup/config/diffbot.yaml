@@ -1,6 +1,7 @@
 # diffbot: the one source of truth for the robot's parameters (SI units, REP 103).
 # Loaded by every launch file into the robot's namespace; read by diffbot_sim_node,
-# posture_controller_node, the scenario runner and the URDF consistency test.
+# posture_controller_node (the wheel geometry and max_wheel_speed), the scenario runner and the
+# URDF consistency test. The controller's own keys live in diffbot_control/config/posture_controller.yaml.
 #
 # The paper (Cerkala, Jadlovska, Klein 2015) gives no numbers. These describe a small
 # two-wheeled robot of the size of a ROBOTIS TurtleBot3 Burger (published specification:
@@ -34,18 +35,9 @@ wheel_loop_gain: 2.0
 #   (2 F_max / (m + 2 J_w / r^2) = 2.53 m/s^2 once the wheels' own inertia is counted).
 max_traction_force: 1.5
 
-# ---- posture controller (paper section III) -------------------------------------------
-# The paper gives no gains. K1 and K2 scaled together (K3 fixed) trace the same path faster until
-# the wheel-speed limit; 2 / 6 / 2 reaches the paper's points in 3-6 s and keeps the reversing
-# start for A (1 / 3 / 2 takes 6-10 s). All three must be > 0 (Lyapunov argument of Aicardi et al.).
-K1: 2.0                      # gain on rho in v = K1 rho cos(alpha) [1/s]
-K2: 6.0                      # gain on alpha in omega (eq 24) [1/s]
-K3: 2.0                      # weight of delta in omega (eq 24) [-]
-control_rate: 50.0           # controller timer [Hz]
-xy_tolerance: 0.005          # goal reached when rho below this [m]
-yaw_tolerance: 0.02          # ... and |goal yaw - yaw| below this [rad]
+# ---- velocity limits of this robot, for the posture controller ------------------------------
+# (its gains, tolerances and timing: diffbot_control/config/posture_controller.yaml, loaded first)
 max_wheel_speed: 6.0         # largest commanded wheel speed [rad/s] (XL430 no-load ~6.4 rad/s)
-odom_timeout: 0.5            # controller commands zero when odometry is older than this [s]
 
 # ---- simulator ------------------------------------------------------------------------
 physics_rate: 1000.0         # integration steps per simulated second (RK4) [Hz]

@@ -1,11 +1,14 @@
 <?xml version="1.0"?>
 <!-- The whole robot: simulator, posture controller, robot_state_publisher (wheel TF from
      joint_states), the travelled path, and optionally rviz and a rosbag of the plotted topics.
-     Send a goal: rostopic pub <ns>/goal geometry_msgs/PoseStamped ..., the go_to_pose action,
-     or rviz's 2D Nav Goal. -->
+     Send a goal: rostopic pub <ns>/goal geometry_msgs/PoseStamped ..., the go_to_pose or move_base
+     action, or rviz's 2D Nav Goal (move_base_simple/goal). -->
 <launch>
   <arg name="ns" default="/" doc="robot namespace (/: global); topics and TF live inside it"/>
-  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="the robot's parameter YAML (loaded after controller_config: it may override its keys)"/>
+  <arg name="controller_config" default="$(find diffbot_control)/config/posture_controller.yaml" doc="the controller's gains, tolerances and timing"/>
+  <arg name="output" default="wheel_cmd" doc="what the controller publishes: wheel_cmd (stamped wheel speeds) or cmd_vel (geometry_msgs/Twist, as for any diff-drive base; not with lockstep)"/>
+  <arg name="serve_move_base" default="true" doc="the controller also serves the move_base action (false beside a real move_base)"/>
   <arg name="lockstep" default="false" doc="simulator waits for the controller's command at every control period: repeatable runs at any speed"/>
   <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
   <arg name="rviz" default="false" doc="open rviz with rviz/diffbot.rviz"/>
@@ -23,6 +26,7 @@
   <arg if="$(arg nodelet)" name="manager" value="diffbot_manager"/>
   <arg unless="$(arg nodelet)" name="manager" value=""/>
 
+  <rosparam file="$(arg controller_config)" command="load" ns="$(arg ns)"/>
   <include file="$(find diffbot_bringup)/launch/sim.launch">
     <arg name="ns" value="$(arg ns)"/>
     <arg name="config" value="$(arg config)"/>
@@ -45,10 +49,16 @@
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager"
           output="screen" required="true"/>
     <node unless="$(arg nodelet)" pkg="diffbot_control" type="posture_controller_node" name="posture_controller"
-          output="screen" respawn="$(arg respawn_controller)" respawn_delay="0.5"/>
+          output="screen" respawn="$(arg respawn_controller)" respawn_delay="0.5">
+      <param name="output" value="$(arg output)"/>
+      <param name="serve_move_base" value="$(arg serve_move_base)"/>
+    </node>
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="posture_controller"
           args="load diffbot_control/PostureControllerNodelet $(arg manager) --no-bond" output="screen"
-          respawn="$(arg respawn_controller)" respawn_delay="0.5"/>
+          respawn="$(arg respawn_controller)" respawn_delay="0.5">
+      <param name="output" value="$(arg output)"/>
+      <param name="serve_move_base" value="$(arg serve_move_base)"/>
+    </node>
 
     <param name="robot_description"
            command="$(find diffbot_bringup)/scripts/diffbot_description.py --base-frame $(arg base_frame)"/>
@@ -58,7 +68,7 @@
     </group>
 
     <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_bringup)/rviz/diffbot.rviz">
-      <remap from="/move_base_simple/goal" to="goal"/>
+      <remap from="/move_base_simple/goal" to="move_base_simple/goal"/>
     </node>
 
     <node if="$(arg record)" pkg="rosbag" type="record" name="record"

@@ -23,6 +23,7 @@
   <param name="/use_sim_time" value="true"/>
 
   <group ns="$(arg ns)">
+    <rosparam file="$(find diffbot_control)/config/posture_controller.yaml" command="load"/>
     <rosparam file="$(arg config)" command="load"/>
     <param name="realtime_factor" value="$(arg realtime_factor)" type="double"/>
     <param name="lockstep" value="$(arg lockstep)"/>

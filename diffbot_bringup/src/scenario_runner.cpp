@@ -1,8 +1,10 @@
 #include "diffbot_bringup/scenario_runner.h"
 
 #include <diffbot_msgs/SetPose.h>
+#include <diffbot_sim/diagnostic_names.h>
 #include <diffbot_sim/param_reader.h>
 #include <ros/callback_queue.h>
+#include <tf2/utils.h>
 
 #include <algorithm>
 #include <cmath>
@@ -65,8 +67,7 @@ void trimHistory(Map& by_stamp)
 /// lost the last half second of wheel commands of a goal.
 constexpr uint32_t kQueueSize = 50000;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-/// The key of the simulator's per-robot "lockstep" diagnostic that names the robot's wheel_cmd.
-const char* const kLockstepDiagnosticKey = "wheel_cmd";
+using diffbot_sim::kLockstepDiagnosticKey;
 /// Subscriber queue of /diagnostics (only the latest state matters) [messages].
 constexpr uint32_t kDiagnosticsQueue = 10;
 
@@ -220,8 +221,7 @@ void ScenarioRunner::diagnosticsCallback(const diagnostic_msgs::DiagnosticArray:
 bool ScenarioRunner::atStartAtRest(const nav_msgs::Odometry& odom) const
 {
   const Pose2D& start = scenario_.start;
-  const auto& q = odom.pose.pose.orientation;
-  const double yaw = yawFromQuaternion(q.x, q.y, q.z, q.w);
+  const double yaw = tf2::getYaw(odom.pose.pose.orientation);
   return std::hypot(odom.pose.pose.position.x - start.x, odom.pose.pose.position.y - start.y) <=
              kStartPositionTolerance &&
          std::abs(diffbot_sim::wrapAngle(yaw - start.yaw)) <= kStartYawTolerance &&
@@ -298,7 +298,7 @@ bool ScenarioRunner::controllerSeesStart(const diffbot_msgs::ControllerState& st
   // With a goal, rho and yaw_error tell where the controller believes the robot is.
   const Pose2D& start = scenario_.start;
   const auto& goal = state.goal.pose;
-  const double goal_yaw = yawFromQuaternion(goal.orientation.x, goal.orientation.y, goal.orientation.z, goal.orientation.w);
+  const double goal_yaw = tf2::getYaw(goal.orientation);
   return std::abs(state.rho - std::hypot(goal.position.x - start.x, goal.position.y - start.y)) <=
              kControllerStartTolerance &&
          std::abs(diffbot_sim::wrapAngle(state.yaw_error - diffbot_sim::wrapAngle(goal_yaw - start.yaw))) <=
@@ -635,8 +635,7 @@ void ScenarioRunner::flushRows(bool closing)
     sample.t = (odom.header.stamp - recording_.start).toSec();
     sample.x = odom.pose.pose.position.x;
     sample.y = odom.pose.pose.position.y;
-    const auto& q = odom.pose.pose.orientation;
-    sample.phi = yawFromQuaternion(q.x, q.y, q.z, q.w);
+    sample.phi = diffbot_sim::wrapAngle(tf2::getYaw(odom.pose.pose.orientation));  // (-pi, pi]
     sample.v = odom.twist.twist.linear.x;
     sample.omega = odom.twist.twist.angular.z;
     if (const MeasuredWheels* command = at_or_before(recording_.commands, t_ns))

@@ -258,11 +258,6 @@ double minLinearVelocity(const std::vector<Sample>& samples)
   return min_v;
 }
 
-double yawFromQuaternion(double x, double y, double z, double w)
-{
-  return diffbot_sim::wrapAngle(std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)));
-}
-
 GoalSummary summarize(const ScenarioGoal& goal, const std::vector<Sample>& samples, bool reached,
                       double time_to_reach)
 {

@@ -119,6 +119,9 @@ const BadCase kControllerCases[] = {
   { "negative_tolerance", "xy_tolerance", "-0.01" },
   { "zero_wheel_speed", "max_wheel_speed", "0" },
   { "missing_separation", "wheel_separation", "" },
+  { "zero_stopping_time", "stopping_time", "0" },
+  { "negative_linear_limit", "max_linear_velocity", "-0.2" },
+  { "string_angular_limit", "max_angular_velocity", "fast" },
 };
 
 std::string caseName(const ::testing::TestParamInfo<BadConfig::ParamType>& info)

@@ -12,6 +12,7 @@
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <diffbot_msgs/ControllerState.h>
+#include <diffbot_sim/diagnostic_names.h>
 #include <gtest/gtest.h>
 #include <ros/callback_queue.h>
 #include <ros/master.h>
@@ -45,8 +46,7 @@ constexpr double kStallIntoGoal = 1.0;
 constexpr double kSettleTime = 0.5;
 constexpr size_t kFourPointGoals = 4;  ///< goals of four_points.yaml [-]
 constexpr size_t kReachedColumn = 4;   ///< column of summary.csv that says whether the goal was reached
-/// The key of the simulator's "lockstep" diagnostic that names the robot's wheel_cmd.
-const char* const kLockstepDiagnosticKey = "wheel_cmd";
+using diffbot_sim::kLockstepDiagnosticKey;
 
 /// The process id of a ROS node (its XML-RPC getPid), or 0 while it is not registered.
 int nodePid(const std::string& node)

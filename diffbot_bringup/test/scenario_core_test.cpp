@@ -199,17 +199,6 @@ TEST(Metrics, minLinearVelocityIsTheMostNegative)
   EXPECT_EQ(minLinearVelocity({ sampleAt(0, 0, 0, 0.3), sampleAt(1, 0, 0, 0.1) }), 0.1);
 }
 
-TEST(Metrics, yawFromQuaternion)
-{
-  for (const double yaw : { 0.0, 0.5, -1.2, 3.0, -3.0 })
-  {
-    EXPECT_NEAR(yawFromQuaternion(0.0, 0.0, std::sin(yaw / 2.0), std::cos(yaw / 2.0)), yaw, kEps) << yaw;
-  }
-  // q and -q are the same rotation; pi maps to +pi (range (-pi, pi]).
-  EXPECT_NEAR(yawFromQuaternion(0.0, 0.0, -std::sin(0.5), -std::cos(0.5)), 1.0, kEps);
-  EXPECT_NEAR(yawFromQuaternion(0.0, 0.0, 1.0, 0.0), M_PI, kEps);
-}
-
 TEST(Metrics, summarizeUsesTheLastSample)
 {
   ScenarioGoal goal;

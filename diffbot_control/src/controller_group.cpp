@@ -1,22 +1,22 @@
 #include "diffbot_control/controller_group.h"
 
+#include <diffbot_msgs/param_reader.h>
+
 #include <stdexcept>
 #include <string>
-
-#include "diffbot_sim/param_reader.h"
 
 namespace diffbot_control
 {
 
 ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
 {
-  diffbot_sim::ParamReader private_reader(private_nh);
-  const std::vector<std::string> fleet = diffbot_sim::readFleet(private_reader);
+  diffbot_msgs::ParamReader private_reader(private_nh);
+  const std::vector<std::string> fleet = diffbot_msgs::readFleet(private_reader);
   if (!private_reader.ok())
   {
     throw std::invalid_argument(private_reader.error());
   }
-  const ControllerParams params = readControllerParams(nh);
+  const ControllerParams params = readControllerParams(nh, private_nh);
   tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
   // "/tf" through the node handle, so a launch file's remap of /tf applies (in a nodelet too).
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);

@@ -1,6 +1,9 @@
 #include "diffbot_control/posture_controller.h"
 
 #include <diffbot_msgs/WheelVelocities.h>
+#include <diffbot_msgs/param_reader.h>
+#include <geometry_msgs/Twist.h>
+#include <tf2/LinearMath/Quaternion.h>
 #include <tf2/exceptions.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
@@ -12,18 +15,15 @@
 #include <stdexcept>
 #include <utility>
 
-#include "diffbot_control/goal_check.h"
-#include "diffbot_sim/param_reader.h"
-
 namespace diffbot_control
 {
 namespace
 {
 
-std::string stripSlash(const std::string& frame)
-{
-  return (!frame.empty() && frame.front() == '/') ? frame.substr(1) : frame;
-}
+using diffbot_msgs::planar::checkPlanarPose;
+using diffbot_msgs::planar::PoseCheck;
+using diffbot_msgs::planar::PoseInput;
+using diffbot_msgs::planar::stripSlash;
 
 PoseInput toPoseInput(const geometry_msgs::Pose& pose)
 {
@@ -43,16 +43,29 @@ PoseInput toPoseInput(const geometry_msgs::Pose& pose)
 /// goal gone from the list before its result arrives and declare it LOST.
 constexpr double kStatusListTimeout = 60.0;
 
-/// The robot's node handle, with go_to_pose/status_list_timeout set to kStatusListTimeout unless
+/// Name of the action served for clients written for move_base.
+constexpr char kMoveBaseAction[] = "move_base";
+/// Name of the topic rviz's "2D Nav Goal" tool publishes on (relative here; rviz uses the absolute name).
+constexpr char kSimpleGoalTopic[] = "move_base_simple/goal";
+
+/// The robot's node handle, with <action>/status_list_timeout set to kStatusListTimeout unless
 /// the user has set it; called before the action server reads it.
-const ros::NodeHandle& withStatusListTimeout(const ros::NodeHandle& nh)
+const ros::NodeHandle& withStatusListTimeout(const ros::NodeHandle& nh, const std::string& action)
 {
-  const std::string key = "go_to_pose/status_list_timeout";
+  const std::string key = action + "/status_list_timeout";
   if (!nh.hasParam(key))
   {
     nh.setParam(key, kStatusListTimeout);
   }
   return nh;
+}
+
+/// The goal's orientation for a message, from its yaw [rad].
+geometry_msgs::Quaternion yawToMsg(double yaw)
+{
+  tf2::Quaternion q;
+  q.setRPY(0.0, 0.0, yaw);
+  return tf2::toMsg(q);
 }
 
 std::string describePose(const Pose2D& pose)
@@ -64,9 +77,9 @@ std::string describePose(const Pose2D& pose)
 
 }  // namespace
 
-ControllerParams readControllerParams(const ros::NodeHandle& nh)
+ControllerParams readControllerParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
 {
-  diffbot_sim::ParamReader reader(nh);
+  diffbot_msgs::ParamReader reader(nh);
   ControllerParams params;
   reader.readDouble("K1", params.gains.k1);
   reader.readDouble("K2", params.gains.k2);
@@ -74,13 +87,25 @@ ControllerParams readControllerParams(const ros::NodeHandle& nh)
   reader.readDouble("control_rate", params.control_rate);
   reader.readDouble("xy_tolerance", params.xy_tolerance);
   reader.readDouble("yaw_tolerance", params.yaw_tolerance);
-  reader.readDouble("max_wheel_speed", params.max_wheel_speed);
+  reader.readDouble("stopping_time", params.stopping_time);
+  reader.readDouble("max_wheel_speed", params.limits.max_wheel_speed);
+  reader.readDouble("max_linear_velocity", params.limits.max_linear_velocity, kNoLimit);
+  reader.readDouble("max_angular_velocity", params.limits.max_angular_velocity, kNoLimit);
   reader.readDouble("odom_timeout", params.odom_timeout);
+  reader.readDouble("wheel_radius", params.wheel_radius);
+  reader.readDouble("wheel_separation", params.wheel_separation);
   reader.readBool("lockstep", params.lockstep, false);
-  diffbot_sim::ModelParams model;
-  diffbot_sim::readModelParams(reader, model);
-  params.wheel_radius = model.wheel_radius;
-  params.wheel_separation = model.wheel_separation;
+
+  diffbot_msgs::ParamReader private_reader(private_nh);
+  std::string output;
+  if (private_reader.readString("output", output, outputTypeName(OutputType::kWheelCmd)) &&
+      !parseOutputType(output, params.output))
+  {
+    private_reader.fail("parameter '" + private_reader.resolveName("output") + "' = '" + output +
+                        "' is invalid: it must be 'wheel_cmd' or 'cmd_vel'");
+  }
+  private_reader.readBool("serve_move_base", params.serve_move_base, true);
+  reader.fail(private_reader.error());
   if (reader.ok())
   {
     const std::string ns = nh.getNamespace();
@@ -100,8 +125,10 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   , params_(params)
   , law_(params_.gains)
   , tf_buffer_(std::move(tf_buffer))
+  , goal_ids_(private_nh.getNamespace())
   , action_server_(
-        withStatusListTimeout(nh_), "go_to_pose", [this](GoalHandle handle) { actionGoalCallback(handle); },
+        withStatusListTimeout(nh_, "go_to_pose"), "go_to_pose",
+        [this](GoalHandle handle) { actionGoalCallback(handle); },
         [this](GoalHandle handle) { actionCancelCallback(handle); }, false)
   , reconfigure_server_(reconfigure_mutex_, private_nh_)
   , diagnostics_(nh_, private_nh_)
@@ -111,8 +138,16 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   control_period_ns_ = params_.controlPeriodNs();
   // Latched in lockstep: a simulator whose connection comes up after this tick's command was sent
   // (it waits at that tick) still gets it; its stamp tells a stale one apart.
-  wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize, params_.lockstep);
+  if (params_.output == OutputType::kCmdVel)
+  {
+    command_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", kOutputQueueSize);
+  }
+  else
+  {
+    command_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize, params_.lockstep);
+  }
   state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize);
+  action_goal_pub_ = nh_.advertise<diffbot_msgs::GoToPoseActionGoal>("go_to_pose/goal", kQueueSize);
 
   // dynamic_reconfigure starts from the YAML values, not from the .cfg defaults.
   PostureControllerConfig config;
@@ -121,36 +156,47 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   config.K3 = params_.gains.k3;
   config.xy_tolerance = params_.xy_tolerance;
   config.yaw_tolerance = params_.yaw_tolerance;
-  config.max_wheel_speed = params_.max_wheel_speed;
+  config.max_wheel_speed = params_.limits.max_wheel_speed;
   reconfigure_server_.updateConfig(config);
   reconfigure_server_.setCallback(
       [this](PostureControllerConfig& changed, uint32_t level) { reconfigureCallback(changed, level); });
 
   diagnostics_.setHardwareID(kDiagnosticsHardwareId);
-  expected_wheel_cmd_rate_ = params_.control_rate;
-  wheel_cmd_frequency_ = std::make_unique<diagnostic_updater::HeaderlessTopicDiagnostic>(
-      kWheelCmdDiagnosticName, diagnostics_,
-      diagnostic_updater::FrequencyStatusParam(&expected_wheel_cmd_rate_, &expected_wheel_cmd_rate_,
-                                               kWheelCmdRateTolerance, kWheelCmdRateWindow));
+  expected_command_rate_ = params_.control_rate;
+  command_frequency_ = std::make_unique<diagnostic_updater::FrequencyStatus>(diagnostic_updater::FrequencyStatusParam(
+      &expected_command_rate_, &expected_command_rate_, kCommandRateTolerance, kCommandRateWindow));
+  diagnostics_.add(kCommandDiagnosticName, this, &PostureController::commandDiagnostics);
   diagnostics_.add(kStatusDiagnosticName, this, &PostureController::statusDiagnostics);
 
   // tcpNoDelay: in lockstep the simulator waits for the reply to every odometry message, and
   // Nagle's algorithm with delayed ACKs would hold small messages for tens of milliseconds.
   odom_sub_ = nh_.subscribe("odom", kQueueSize, &PostureController::odomCallback, this,
                             ros::TransportHints().tcpNoDelay());
-  goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::goalCallback, this);
+  goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::topicGoalCallback, this);
+  simple_goal_sub_ = nh_.subscribe(kSimpleGoalTopic, kQueueSize, &PostureController::topicGoalCallback, this);
   action_server_.start();
+  if (params_.serve_move_base)
+  {
+    move_base_server_ = std::make_unique<MoveBaseServer>(
+        withStatusListTimeout(nh_, kMoveBaseAction), kMoveBaseAction,
+        [this](MoveBaseHandle handle) { moveBaseGoalCallback(handle); },
+        [this](MoveBaseHandle handle) { moveBaseCancelCallback(handle); }, false);
+    move_base_server_->start();
+  }
   ROS_INFO("posture controller ready: K1 %g, K2 %g, K3 %g, %g Hz, tolerances %g m / %g rad, max wheel speed %g "
-           "rad/s; goals on %s and %s",
+           "rad/s, max |v| %g m/s, max |omega| %g rad/s; commands on %s%s; goals on %s, %s, %s%s",
            params_.gains.k1, params_.gains.k2, params_.gains.k3, params_.control_rate, params_.xy_tolerance,
-           params_.yaw_tolerance, params_.max_wheel_speed, goal_sub_.getTopic().c_str(),
-           nh_.resolveName("go_to_pose").c_str());
+           params_.yaw_tolerance, params_.limits.max_wheel_speed, params_.limits.max_linear_velocity,
+           params_.limits.max_angular_velocity, command_pub_.getTopic().c_str(),
+           params_.lockstep ? " (lockstep: every tick)" : " (while a goal is driven)", goal_sub_.getTopic().c_str(),
+           simple_goal_sub_.getTopic().c_str(), nh_.resolveName("go_to_pose").c_str(),
+           params_.serve_move_base ? (" and " + nh_.resolveName(kMoveBaseAction)).c_str() : "");
 }
 
 void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
 {
   const geometry_msgs::Pose& pose = msg->pose.pose;
-  const GoalCheck check = checkPlanarGoal(toPoseInput(pose), "odom pose.pose");
+  const PoseCheck check = checkPlanarPose(toPoseInput(pose), "odom pose.pose");
   if (!check.valid)
   {
     ROS_WARN_THROTTLE(kWarnThrottlePeriod, "ignoring odometry: %s", check.error.c_str());
@@ -189,13 +235,18 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
     controlStep(odom_stamp_);
   }
 }
-void PostureController::goalCallback(const geometry_msgs::PoseStamped::ConstPtr& msg)
+void PostureController::topicGoalCallback(const ros::MessageEvent<const geometry_msgs::PoseStamped>& event)
 {
-  Goal goal;
-  goal.requested = *msg;
-  goal.source = "goal on " + goal_sub_.getTopic();
-  goal.field_prefix = "pose";
-  submit(std::move(goal));
+  // As move_base does with move_base_simple/goal: the pose becomes a goal of the action, so it has
+  // an id in go_to_pose/status, can be cancelled on go_to_pose/cancel and ends in go_to_pose/result.
+  auto action_goal = boost::make_shared<diffbot_msgs::GoToPoseActionGoal>();
+  action_goal->header.stamp = ros::Time::now();
+  action_goal->goal_id = goal_ids_.generateID();
+  action_goal->goal.target_pose = *event.getConstMessage();
+  ROS_INFO("goal on %s from %s: forwarded as go_to_pose goal '%s'",
+           event.getConnectionHeader().count("topic") ? event.getConnectionHeader().at("topic").c_str() : "a topic",
+           event.getPublisherName().c_str(), action_goal->goal_id.id.c_str());
+  action_goal_pub_.publish(action_goal);
 }
 
 void PostureController::actionGoalCallback(GoalHandle handle)
@@ -208,19 +259,40 @@ void PostureController::actionGoalCallback(GoalHandle handle)
   submit(std::move(goal));
 }
 
+void PostureController::moveBaseGoalCallback(MoveBaseHandle handle)
+{
+  Goal goal;
+  goal.requested = handle.getGoal()->target_pose;
+  goal.source = std::string(kMoveBaseAction) + " goal '" + handle.getGoalID().id + "'";
+  goal.field_prefix = "target_pose.pose";
+  goal.move_base_handle = handle;
+  submit(std::move(goal));
+}
+
 void PostureController::actionCancelCallback(GoalHandle handle)
 {
-  if (active_ && active_->handle && *active_->handle == handle)
+  cancelGoal([&handle](const Goal& goal) { return goal.handle && *goal.handle == handle; });
+}
+
+void PostureController::moveBaseCancelCallback(MoveBaseHandle handle)
+{
+  cancelGoal([&handle](const Goal& goal) { return goal.move_base_handle && *goal.move_base_handle == handle; });
+}
+
+template <typename Matches>
+void PostureController::cancelGoal(Matches matches)
+{
+  if (active_ && matches(*active_))
   {
     if (!active_->reached)
     {
       ROS_INFO("%s canceled: stopping", active_->source.c_str());
       finish(*active_, Outcome::kCanceled, "canceled by the client");
     }
-    active_.reset();  // IDLE: commanding zero
+    active_.reset();  // IDLE: one zero command at the next tick
     return;
   }
-  if (pending_ && pending_->handle && *pending_->handle == handle)
+  if (pending_ && matches(*pending_))
   {
     ROS_INFO("%s canceled while waiting for its transform", pending_->source.c_str());
     finish(*pending_, Outcome::kCanceled, "canceled by the client");
@@ -230,7 +302,7 @@ void PostureController::actionCancelCallback(GoalHandle handle)
 
 void PostureController::submit(Goal goal)
 {
-  const GoalCheck check = checkPlanarGoal(toPoseInput(goal.requested.pose), goal.field_prefix);
+  const PoseCheck check = checkPlanarPose(toPoseInput(goal.requested.pose), goal.field_prefix);
   if (!check.valid)
   {
     refuse(goal, check.error);
@@ -289,7 +361,7 @@ void PostureController::resolvePendingGoal()
     {
       Goal goal = std::move(*pending_);
       pending_.reset();
-      const GoalCheck check = checkPlanarGoal(toPoseInput(in_odom.pose), goal.field_prefix + " in " + odomFrame());
+      const PoseCheck check = checkPlanarPose(toPoseInput(in_odom.pose), goal.field_prefix + " in " + odomFrame());
       if (!check.valid)
       {
         refuse(goal, "after the transform from header.frame_id '" + frame + "' into '" + odomFrame() +
@@ -325,6 +397,10 @@ void PostureController::activate(Goal goal, const Pose2D& pose_in_odom)
   {
     goal.handle->setAccepted();
   }
+  if (goal.move_base_handle)
+  {
+    goal.move_base_handle->setAccepted();
+  }
   ROS_INFO("%s accepted: %s in '%s'", goal.source.c_str(), describePose(goal.pose).c_str(), odomFrame().c_str());
   active_ = std::move(goal);
 }
@@ -341,10 +417,32 @@ void PostureController::refuse(Goal& goal, const std::string& reason)
     goal.handle->setAccepted();
     goal.handle->setAborted(result, reason);
   }
+  if (goal.move_base_handle)
+  {
+    goal.move_base_handle->setAccepted();
+    goal.move_base_handle->setAborted(move_base_msgs::MoveBaseResult(), reason);
+  }
 }
 
 void PostureController::finish(Goal& goal, Outcome outcome, const std::string& text, const ros::Time& now)
 {
+  if (goal.move_base_handle)
+  {
+    // move_base's result is empty: the outcome is in the status and its text.
+    const move_base_msgs::MoveBaseResult empty;
+    switch (outcome)
+    {
+      case Outcome::kSucceeded:
+        goal.move_base_handle->setSucceeded(empty, text);
+        break;
+      case Outcome::kAborted:
+        goal.move_base_handle->setAborted(empty, text);
+        break;
+      case Outcome::kCanceled:
+        goal.move_base_handle->setCanceled(empty, text);
+        break;
+    }
+  }
   if (!goal.handle)
   {
     return;
@@ -383,7 +481,7 @@ void PostureController::reconfigureCallback(PostureControllerConfig& config, uin
   candidate.gains = { config.K1, config.K2, config.K3 };
   candidate.xy_tolerance = config.xy_tolerance;
   candidate.yaw_tolerance = config.yaw_tolerance;
-  candidate.max_wheel_speed = config.max_wheel_speed;
+  candidate.limits.max_wheel_speed = config.max_wheel_speed;
   const std::string error = candidate.validate();
   if (!error.empty())
   {
@@ -393,7 +491,7 @@ void PostureController::reconfigureCallback(PostureControllerConfig& config, uin
     config.K3 = params_.gains.k3;
     config.xy_tolerance = params_.xy_tolerance;
     config.yaw_tolerance = params_.yaw_tolerance;
-    config.max_wheel_speed = params_.max_wheel_speed;
+    config.max_wheel_speed = params_.limits.max_wheel_speed;
     return;
   }
   const std::string gain_error = law_.setGains(candidate.gains);
@@ -405,33 +503,63 @@ void PostureController::reconfigureCallback(PostureControllerConfig& config, uin
   const bool changed = candidate.gains.k1 != params_.gains.k1 || candidate.gains.k2 != params_.gains.k2 ||
                        candidate.gains.k3 != params_.gains.k3 || candidate.xy_tolerance != params_.xy_tolerance ||
                        candidate.yaw_tolerance != params_.yaw_tolerance ||
-                       candidate.max_wheel_speed != params_.max_wheel_speed;
+                       candidate.limits.max_wheel_speed != params_.limits.max_wheel_speed;
   params_ = candidate;
   if (changed)
   {
     ROS_INFO("reconfigured: K1 %g, K2 %g, K3 %g, tolerances %g m / %g rad, max wheel speed %g rad/s",
              params_.gains.k1, params_.gains.k2, params_.gains.k3, params_.xy_tolerance, params_.yaw_tolerance,
-             params_.max_wheel_speed);
+             params_.limits.max_wheel_speed);
   }
 }
 
-void PostureController::publishWheels(const WheelSpeeds& wheels, const ros::Time& stamp)
+void PostureController::sendCommand(const WheelCommand& command, const ros::Time& stamp, bool driving)
 {
-  // A new message each time: a published shared message goes to in-process subscribers as is.
-  auto msg = boost::make_shared<diffbot_msgs::WheelVelocities>();
-  msg->header.stamp = stamp;
-  msg->header.frame_id = "base_link";
-  if (std::isfinite(wheels.right) && std::isfinite(wheels.left))
+  if (!params_.lockstep && !driving && !driving_)
   {
-    msg->right = wheels.right;
-    msg->left = wheels.left;
+    return;  // quiet: the zero that ended the last drive has been sent
+  }
+  if (driving && !driving_)
+  {
+    command_frequency_->clear();  // the rate is measured from the start of each drive
+  }
+  driving_ = driving;
+  WheelCommand finite = command;
+  const bool is_finite = std::isfinite(command.wheels.right) && std::isfinite(command.wheels.left) &&
+                         std::isfinite(command.body.v) && std::isfinite(command.body.omega);
+  if (!is_finite)
+  {
+    ROS_ERROR_THROTTLE(kWarnThrottlePeriod, "non-finite command replaced by zero");
+    finite = WheelCommand();
+  }
+  // A new message each time: a published shared message goes to in-process subscribers as is.
+  if (params_.output == OutputType::kCmdVel)
+  {
+    auto msg = boost::make_shared<geometry_msgs::Twist>();
+    msg->linear.x = finite.body.v;
+    msg->angular.z = finite.body.omega;
+    command_pub_.publish(msg);
   }
   else
   {
-    ROS_ERROR_THROTTLE(kWarnThrottlePeriod, "non-finite wheel command replaced by zero");
+    auto msg = boost::make_shared<diffbot_msgs::WheelVelocities>();
+    msg->header.stamp = stamp;
+    msg->header.frame_id = "base_link";
+    msg->right = finite.wheels.right;
+    msg->left = finite.wheels.left;
+    command_pub_.publish(msg);
   }
-  wheel_pub_.publish(msg);
-  wheel_cmd_frequency_->tick();
+  command_frequency_->tick();
+}
+
+void PostureController::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  command_frequency_->run(status);  // always, so its window moves on while quiet
+  if (!params_.lockstep && !driving_)
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "quiet: commands only while a goal is driven");
+  }
+  status.add("topic", command_pub_.getTopic());
 }
 
 void PostureController::publishState(const diffbot_msgs::ControllerState& state)
@@ -564,8 +692,7 @@ void PostureController::publishControl(const ros::Time& now)
     state.goal.header.frame_id = odomFrame();
     state.goal.pose.position.x = active_->pose.x;
     state.goal.pose.position.y = active_->pose.y;
-    state.goal.pose.orientation.z = std::sin(active_->pose.yaw / 2.0);
-    state.goal.pose.orientation.w = std::cos(active_->pose.yaw / 2.0);
+    state.goal.pose.orientation = yawToMsg(active_->pose.yaw);
   }
 
   if (!have_odom_)
@@ -590,7 +717,7 @@ void PostureController::publishControl(const ros::Time& now)
     }
     state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
     state.message = text.str();
-    publishWheels({}, now);
+    sendCommand({}, now, false);  // one zero, then quiet until the odometry returns
     publishState(state);
     return;
   }
@@ -604,7 +731,7 @@ void PostureController::publishControl(const ros::Time& now)
   {
     state.status = diffbot_msgs::ControllerState::IDLE;
     state.message = "no goal";
-    publishWheels({}, now);
+    sendCommand({}, now, false);
     publishState(state);
     return;
   }
@@ -616,7 +743,7 @@ void PostureController::publishControl(const ros::Time& now)
   state.yaw_error = errors.yaw_error;
 
   if (!active_->reached && goalReached(robot_, robot_velocity_, active_->pose, params_.xy_tolerance,
-                                       params_.yaw_tolerance, kStoppingTime))
+                                       params_.yaw_tolerance, params_.stopping_time))
   {
     active_->reached = true;
     const double elapsed = (now - active_->accepted).toSec();
@@ -629,20 +756,20 @@ void PostureController::publishControl(const ros::Time& now)
   {
     state.status = diffbot_msgs::ControllerState::REACHED;
     state.message = "goal reached: holding";
-    publishWheels({}, now);
+    sendCommand({}, now, false);
     publishState(state);
     return;
   }
 
-  const WheelCommand command = limitWheelSpeeds(law_.command(errors), params_.wheel_radius,
-                                                params_.wheel_separation, params_.max_wheel_speed);
+  const WheelCommand command =
+      limitVelocity(law_.command(errors), params_.wheel_radius, params_.wheel_separation, params_.limits);
   state.status = diffbot_msgs::ControllerState::ACTIVE;
   state.message = "driving to the goal";
   state.v = command.body.v;
   state.omega = command.body.omega;
   state.wheel_right = command.wheels.right;
   state.wheel_left = command.wheels.left;
-  publishWheels(command.wheels, now);
+  sendCommand(command, now, true);
   publishState(state);
 
   if (active_->handle)
@@ -652,6 +779,16 @@ void PostureController::publishControl(const ros::Time& now)
     feedback.alpha = errors.alpha;
     feedback.delta = errors.delta;
     active_->handle->publishFeedback(feedback);
+  }
+  if (active_->move_base_handle)
+  {
+    move_base_msgs::MoveBaseFeedback feedback;
+    feedback.base_position.header.stamp = now;
+    feedback.base_position.header.frame_id = odomFrame();
+    feedback.base_position.pose.position.x = robot_.x;
+    feedback.base_position.pose.position.y = robot_.y;
+    feedback.base_position.pose.orientation = yawToMsg(robot_.yaw);
+    active_->move_base_handle->publishFeedback(feedback);
   }
 }
 

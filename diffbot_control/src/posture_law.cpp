@@ -9,7 +9,7 @@
 namespace diffbot_control
 {
 
-using diffbot_sim::wrapAngle;
+using diffbot_msgs::planar::wrapAngle;
 
 std::string PostureGains::validate() const
 {
@@ -111,17 +111,39 @@ bool goalReached(const Pose2D& robot, const BodyVelocity& velocity, const Pose2D
 WheelCommand limitWheelSpeeds(const BodyVelocity& body, double wheel_radius, double wheel_separation,
                               double max_wheel_speed)
 {
+  VelocityLimits limits;
+  limits.max_wheel_speed = max_wheel_speed;
+  return limitVelocity(body, wheel_radius, wheel_separation, limits);
+}
+
+WheelCommand limitVelocity(const BodyVelocity& body, double wheel_radius, double wheel_separation,
+                           const VelocityLimits& limits)
+{
   WheelCommand command;
   const bool inputs_finite = std::isfinite(body.v) && std::isfinite(body.omega) && std::isfinite(wheel_radius) &&
-                             std::isfinite(wheel_separation) && std::isfinite(max_wheel_speed);
-  if (!inputs_finite || wheel_radius <= 0.0 || wheel_separation <= 0.0 || max_wheel_speed <= 0.0)
+                             std::isfinite(wheel_separation) && std::isfinite(limits.max_wheel_speed);
+  const bool limits_valid = limits.max_wheel_speed > 0.0 && limits.max_linear_velocity > 0.0 &&
+                            limits.max_angular_velocity > 0.0;  // false for NaN too
+  if (!inputs_finite || !limits_valid || wheel_radius <= 0.0 || wheel_separation <= 0.0)
   {
     command.scale = 0.0;
     return command;
   }
-  const WheelSpeeds requested = diffbot_sim::wheelSpeedsFromBody(body, wheel_radius, wheel_separation);
-  const double largest = std::max(std::abs(requested.right), std::abs(requested.left));
-  command.scale = largest > max_wheel_speed ? max_wheel_speed / largest : 1.0;
+  const WheelSpeeds requested = diffbot_msgs::planar::wheelSpeedsFromBody(body, wheel_radius, wheel_separation);
+  // Each limit allows a factor limit / |value| (>= 1 when within it); the command takes the smallest.
+  const std::pair<double, double> bounds[] = {
+    { std::max(std::abs(requested.right), std::abs(requested.left)), limits.max_wheel_speed },
+    { std::abs(body.v), limits.max_linear_velocity },
+    { std::abs(body.omega), limits.max_angular_velocity },
+  };
+  command.scale = 1.0;
+  for (const auto& [magnitude, limit] : bounds)
+  {
+    if (magnitude > limit)
+    {
+      command.scale = std::min(command.scale, limit / magnitude);
+    }
+  }
   command.wheels.right = command.scale * requested.right;
   command.wheels.left = command.scale * requested.left;
   command.body.v = command.scale * body.v;

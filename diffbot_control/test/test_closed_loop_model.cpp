@@ -1,5 +1,6 @@
 // The posture law sampled at control_rate driving the dynamic model of diffbot_sim (eq 1-16):
-// the paper's four-point experiment without ROS, with the default robot and gains (diffbot.yaml).
+// the paper's four-point experiment without ROS, with the default robot (diffbot.yaml) and gains
+// (posture_controller.yaml).
 
 #include <gtest/gtest.h>
 
@@ -18,21 +19,62 @@ namespace diffbot_control
 namespace
 {
 
-// The default robot and controller settings: read from diffbot_bringup/config/diffbot.yaml.
-const test::ShippedConfig& shipped()
+// The default controller settings, read from posture_controller.yaml and diffbot.yaml.
+ControllerParams defaultController()
 {
-  return test::shippedConfig();
+  return test::shippedConfig().controller;
+}
+
+/// The default robot and the simulator's physics step, read from diffbot.yaml.
+struct ShippedRobot
+{
+  std::string error;               ///< empty when every key was read and is valid
+  diffbot_sim::ModelParams robot;  ///< the physical keys (paper section II)
+  double physics_rate = 0.0;       ///< simulator integration rate [Hz]
+};
+
+const ShippedRobot& shippedRobot()
+{
+  static const ShippedRobot shipped = [] {
+    ShippedRobot s;
+    diffbot_sim::ModelParams& r = s.robot;
+    s.error = test::readYamlNumbers(test::shippedYamlPath(), {
+                                                                 { "wheel_radius", &r.wheel_radius },
+                                                                 { "wheel_separation", &r.wheel_separation },
+                                                                 { "chassis_mass", &r.chassis_mass },
+                                                                 { "wheel_mass", &r.wheel_mass },
+                                                                 { "chassis_inertia", &r.chassis_inertia },
+                                                                 { "wheel_inertia", &r.wheel_inertia },
+                                                                 { "wheel_inertia_diameter", &r.wheel_inertia_diameter },
+                                                                 { "com_offset", &r.com_offset },
+                                                                 { "wheel_loop_gain", &r.wheel_loop_gain },
+                                                                 { "max_traction_force", &r.max_traction_force },
+                                                                 { "physics_rate", &s.physics_rate },
+                                                             });
+    if (s.error.empty() && !(std::isfinite(s.physics_rate) && s.physics_rate > 0.0))
+    {
+      s.error = "physics_rate must be a finite number > 0";
+    }
+    if (s.error.empty())
+    {
+      s.error = r.validate();
+    }
+    return s;
+  }();
+  return shipped;
 }
 
 diffbot_sim::ModelParams defaultRobot()
 {
-  return shipped().robot;
+  return shippedRobot().robot;
 }
 
-ControllerParams defaultController()
+/// Fails the whole test binary when the robot file cannot be read.
+class ShippedRobotEnvironment : public ::testing::Environment
 {
-  return shipped().controller;
-}
+public:
+  void SetUp() override { ASSERT_EQ(shippedRobot().error, "") << "the default robot is needed"; }
+};
 
 constexpr double kReachDeadline = 10.0;  // "within seconds": each point reached before this [s]
 constexpr double kHoldTime = 2.0;        // time the robot is watched after reaching [s]
@@ -71,7 +113,7 @@ RunResult runToGoal(const Pose2D& goal, const ControllerParams& c)
 {
   diffbot_sim::DiffDriveModel model(defaultRobot());
   const PostureLaw law(c.gains);
-  const double physics_step = 1.0 / shipped().physics_rate;  // [s]
+  const double physics_step = 1.0 / shippedRobot().physics_rate;  // [s]
   const int steps_per_control = static_cast<int>(std::lround(1.0 / (c.control_rate * physics_step)));
   RunResult result;
   double t = 0.0;
@@ -80,14 +122,14 @@ RunResult runToGoal(const Pose2D& goal, const ControllerParams& c)
   {
     const diffbot_sim::ModelState& s = model.state();
     const PostureErrors e = postureErrors({ s.x, s.y, s.phi }, goal);
-    if (goalReached({ s.x, s.y, s.phi }, { s.v, s.omega }, goal, c.xy_tolerance, c.yaw_tolerance, kStoppingTime))
+    if (goalReached({ s.x, s.y, s.phi }, { s.v, s.omega }, goal, c.xy_tolerance, c.yaw_tolerance, c.stopping_time))
     {
       result.reached = true;
       result.time = t;
       result.final_errors = e;
       break;
     }
-    const WheelCommand w = limitWheelSpeeds(law.command(e), c.wheel_radius, c.wheel_separation, c.max_wheel_speed);
+    const WheelCommand w = limitVelocity(law.command(e), c.wheel_radius, c.wheel_separation, c.limits);
     if (first)
     {
       result.first_v = w.body.v;
@@ -222,5 +264,6 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   testing::AddGlobalTestEnvironment(new diffbot_control::test::ShippedConfigEnvironment);
+  testing::AddGlobalTestEnvironment(new diffbot_control::ShippedRobotEnvironment);
   return RUN_ALL_TESTS();
 }

@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "diffbot_sim/model_params.h"
+#include "diffbot_msgs/planar.h"
 
 namespace
 {
@@ -121,8 +121,8 @@ public:
   {
     if (moving_)
     {
-      const diffbot_sim::BodyVelocity body =
-          diffbot_sim::bodyFromWheelSpeeds({ wheel_.right, wheel_.left }, kWheelRadius, kWheelSeparation);
+      const diffbot_msgs::planar::BodyVelocity body =
+          diffbot_msgs::planar::bodyFromWheelSpeeds({ wheel_.right, wheel_.left }, kWheelRadius, kWheelSeparation);
       const double dt = kWorldStep / kKinematicSubsteps;
       for (int i = 0; i < kKinematicSubsteps; ++i)
       {
@@ -370,7 +370,7 @@ TEST_F(PostureControllerNode, TopicGoalReachesPaperPointAReversingFirst)
   ASSERT_TRUE(reachByTopic(makeGoal(-0.1, 0.1, 0.0), -0.1, 0.1));
   EXPECT_LT(w.first_active_v_, 0.0) << "the robot should back up first towards A";
   EXPECT_LT(std::hypot(w.x_ + 0.1, w.y_ - 0.1), kXyTolerance);
-  EXPECT_LT(std::abs(diffbot_sim::wrapAngle(w.yaw_)), kYawTolerance);
+  EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(w.yaw_)), kYawTolerance);
   EXPECT_LT(w.state_.rho, kXyTolerance);
   // Held: zero commands, the robot stays, REACHED goes on.
   const double x = w.x_;
@@ -407,7 +407,7 @@ TEST_F(PostureControllerNode, ActionGoalSucceedsWithResultAndFeedback)
   EXPECT_TRUE(result->message.empty()) << result->message;
   EXPECT_GT(feedback_count, 0u);
   EXPECT_LT(std::hypot(w.x_ - 0.1, w.y_ - 0.1), kXyTolerance);
-  EXPECT_LT(std::abs(diffbot_sim::wrapAngle(0.5 - w.yaw_)), kYawTolerance);
+  EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(0.5 - w.yaw_)), kYawTolerance);
   // One log line per reached goal: A on the topic, then this one.
   EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::INFO, "reached after") >= 2; },
                          kReactionTime));
@@ -526,14 +526,14 @@ TEST_F(PostureControllerNode, GoalsInAnotherFrameAreBroughtIntoOdom)
   ASSERT_TRUE(reachByTopic(makeGoal(0.1, 0.0, 0.0, "target"), 0.1, 0.05));
   EXPECT_NEAR(yawOf(w.state_.goal.pose.orientation), M_PI / 2.0, 1e-6);
   EXPECT_LT(std::hypot(w.x_ - 0.1, w.y_ - 0.05), kXyTolerance);
-  EXPECT_LT(std::abs(diffbot_sim::wrapAngle(M_PI / 2.0 - w.yaw_)), kYawTolerance);
+  EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(M_PI / 2.0 - w.yaw_)), kYawTolerance);
 
   // Through the action, with a leading slash: (0, 0.1) yaw -pi/2 in "target" is (0, -0.05), yaw 0.
   main_client_->sendGoal(makeActionGoal(makeGoal(0.0, 0.1, -M_PI / 2.0, "/target")));
   ASSERT_TRUE(w.runUntil([&] { return main_client_->getState().isDone(); }, kReachDeadline));
   EXPECT_EQ(main_client_->getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
   EXPECT_LT(std::hypot(w.x_ - 0.0, w.y_ + 0.05), kXyTolerance);
-  EXPECT_LT(std::abs(diffbot_sim::wrapAngle(w.yaw_)), kYawTolerance);
+  EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(w.yaw_)), kYawTolerance);
 }
 
 TEST_F(PostureControllerNode, NewGoalPreemptsTheRunningOne)

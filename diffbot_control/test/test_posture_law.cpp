@@ -17,7 +17,7 @@ namespace diffbot_control
 namespace
 {
 
-// The default robot and gains: read from diffbot_bringup/config/diffbot.yaml (shipped_config.h).
+// The default robot and gains: read from posture_controller.yaml and diffbot.yaml (shipped_config.h).
 const PostureGains& defaultGains()
 {
   return test::shippedConfig().controller.gains;
@@ -32,7 +32,7 @@ double wheelSeparation()  // L [m]
 }
 double maxWheelSpeed()  // [rad/s]
 {
-  return test::shippedConfig().controller.max_wheel_speed;
+  return test::shippedConfig().controller.limits.max_wheel_speed;
 }
 
 constexpr double kStep = 5.0e-3;            // integration step of the kinematic closed loop [s]
@@ -482,7 +482,7 @@ TEST(WheelSpeeds, ScalingKeepsCurvature)
     {
       const BodyVelocity body{ v, omega };
       const WheelCommand c = limitWheelSpeeds(body, wheelRadius(), wheelSeparation(), maxWheelSpeed());
-      const WheelSpeeds raw = diffbot_sim::wheelSpeedsFromBody(body, wheelRadius(), wheelSeparation());
+      const WheelSpeeds raw = diffbot_msgs::planar::wheelSpeedsFromBody(body, wheelRadius(), wheelSeparation());
       const double largest = std::max(std::abs(raw.right), std::abs(raw.left));
       const double peak = std::max(std::abs(c.wheels.right), std::abs(c.wheels.left));
       EXPECT_LE(peak, maxWheelSpeed() * (1.0 + 1e-12));
@@ -502,7 +502,7 @@ TEST(WheelSpeeds, ScalingKeepsCurvature)
       EXPECT_NEAR(c.body.v, c.scale * v, kExact);
       EXPECT_NEAR(c.body.omega, c.scale * omega, kExact);
       // The wheel speeds give back the body velocity (eq 4).
-      const BodyVelocity back = diffbot_sim::bodyFromWheelSpeeds(c.wheels, wheelRadius(), wheelSeparation());
+      const BodyVelocity back = diffbot_msgs::planar::bodyFromWheelSpeeds(c.wheels, wheelRadius(), wheelSeparation());
       EXPECT_NEAR(back.v, c.body.v, 1e-12);
       EXPECT_NEAR(back.omega, c.body.omega, 1e-12);
     }

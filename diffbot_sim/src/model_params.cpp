@@ -66,31 +66,4 @@ double ModelParams::maxLinearAcceleration() const
   return 2.0 * max_traction_force / totalMass();
 }
 
-WheelSpeeds wheelSpeedsFromBody(const BodyVelocity& body, double wheel_radius, double wheel_separation)
-{
-  const double half_track_rate = body.omega * wheel_separation / 2.0;
-  return { (body.v + half_track_rate) / wheel_radius, (body.v - half_track_rate) / wheel_radius };
-}
-
-BodyVelocity bodyFromWheelSpeeds(const WheelSpeeds& wheels, double wheel_radius, double wheel_separation)
-{
-  return { wheel_radius * (wheels.right + wheels.left) / 2.0,
-           wheel_radius * (wheels.right - wheels.left) / wheel_separation };
-}
-
-double wrapAngle(double angle)
-{
-  if (!std::isfinite(angle))
-  {
-    return angle;
-  }
-  // remainder() gives [-pi, pi]; move -pi to +pi so the range is (-pi, pi].
-  double wrapped = std::remainder(angle, 2.0 * M_PI);
-  if (wrapped <= -M_PI)
-  {
-    wrapped += 2.0 * M_PI;
-  }
-  return wrapped;
-}
-
 }  // namespace diffbot_sim

@@ -149,10 +149,10 @@ void SimNode::publish()
     clock_pub_.publish(clock);
   }
   auto tf = boost::make_shared<tf2_msgs::TFMessage>();
-  tf->transforms.resize(robots_.size());
+  tf->transforms.resize(publish_tf_ ? robots_.size() : 0);
   for (std::size_t i = 0; i < robots_.size(); ++i)
   {
-    robots_[i]->publish(stamp, tf->transforms[i]);
+    robots_[i]->publish(stamp, publish_tf_ ? &tf->transforms[i] : nullptr);
   }
   if (publish_tf_)
   {

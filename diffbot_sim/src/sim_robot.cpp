@@ -1,10 +1,12 @@
 #include "diffbot_sim/sim_robot.h"
 
+#include "diffbot_sim/diagnostic_names.h"
+
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/JointState.h>
 
-#include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <boost/make_shared.hpp>
 #include <cmath>
@@ -21,16 +23,7 @@ constexpr uint32_t kOutputQueue = 2000;
 constexpr double kWarnPeriod = 2.0;       ///< throttle period of repeated warnings [s]
 constexpr double kRateTolerance = 0.1;    ///< accepted relative deviation of the odom rate (diagnostics) [-]
 constexpr int kCovarianceSide = 6;        ///< the 6x6 covariance matrices of nav_msgs/Odometry [-]
-/// An initial pose's quaternion may differ from unit length by this much (it is normalised) [-].
-constexpr double kQuaternionNormTolerance = 0.01;
-/// Largest roll or pitch of an initial pose: the robot stays on the ground plane [rad].
-constexpr double kMaxTilt = 0.01;
-
-/// The frame without a leading slash (tf2 names have none).
-std::string stripSlash(const std::string& frame)
-{
-  return !frame.empty() && frame.front() == '/' ? frame.substr(1) : frame;
-}
+using diffbot_msgs::planar::stripSlash;
 }  // namespace
 
 SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSettings& settings, RobotNames names,
@@ -62,7 +55,7 @@ SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSetti
   diagnostics.add(diagnostic_prefix + "wheel command", this, &SimRobot::commandDiagnostics);
   if (settings.lockstep)
   {
-    diagnostics.add(diagnostic_prefix + "lockstep", this, &SimRobot::lockstepDiagnostics);
+    diagnostics.add(diagnostic_prefix + kLockstepDiagnosticName, this, &SimRobot::lockstepDiagnostics);
   }
 }
 
@@ -142,38 +135,19 @@ bool SimRobot::setPoseService(diffbot_msgs::SetPose::Request& request, diffbot_m
 void SimRobot::initialPoseCallback(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
 {
   const geometry_msgs::Pose& pose = msg->pose.pose;
-  const auto& q = pose.orientation;
-  const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
   std::string error;
   const std::string frame = stripSlash(msg->header.frame_id);
   if (!frame.empty() && frame != stripSlash(names_.odom_frame))
   {
     error = "header.frame_id '" + msg->header.frame_id + "' is not the odometry frame '" + names_.odom_frame + "'";
   }
-  else if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y) || !std::isfinite(pose.position.z) ||
-           !std::isfinite(norm))
+  else
   {
-    error = "pose.pose holds a non-finite value";
-  }
-  else if (std::abs(norm - 1.0) > kQuaternionNormTolerance)
-  {
-    error = "pose.pose.orientation has length " + std::to_string(norm) + ", not 1";
-  }
-  double roll = 0.0;
-  double pitch = 0.0;
-  double yaw = 0.0;
-  if (error.empty())
-  {
-    tf2::Matrix3x3(tf2::Quaternion(q.x / norm, q.y / norm, q.z / norm, q.w / norm)).getRPY(roll, pitch, yaw);
-    if (std::abs(roll) > kMaxTilt || std::abs(pitch) > kMaxTilt)
-    {
-      error = "pose.pose.orientation tilts the robot out of the ground plane (roll " + std::to_string(roll) +
-              " rad, pitch " + std::to_string(pitch) + " rad)";
-    }
-  }
-  if (error.empty())
-  {
-    error = teleport(pose.position.x, pose.position.y, yaw);
+    const diffbot_msgs::planar::PoseCheck check = diffbot_msgs::planar::checkPlanarPose(
+        { pose.position.x, pose.position.y, pose.position.z, pose.orientation.x, pose.orientation.y,
+          pose.orientation.z, pose.orientation.w },
+        "pose.pose");
+    error = check.valid ? teleport(check.pose.x, check.pose.y, check.pose.yaw) : check.error;
   }
   if (!error.empty())
   {
@@ -190,7 +164,8 @@ void SimRobot::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& s
   }
   else if (simulator_.watchdogActive())
   {
-    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no recent command: references zero (watchdog)");
+    // The normal idle state: a controller commands only while it drives to a goal, as move_base does.
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "idle: no recent command, references zero (watchdog)");
   }
   else
   {
@@ -237,7 +212,7 @@ void SimRobot::lockstepDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "in step with its commander");
   }
-  status.add("wheel_cmd", wheelCommandTopic());
+  status.add(kLockstepDiagnosticKey, wheelCommandTopic());
   status.add("publishers", publishers);
   status.add("tick [s]", lockstep_tick_.toSec());
 }
@@ -249,27 +224,29 @@ bool SimRobot::commandedFor(const ros::Time& tick) const
   return last_command_stamp_ >= tick || wheel_cmd_sub_.getNumPublishers() == 0;
 }
 
-void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped& tf)
+void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped* tf)
 {
   const ModelState& s = simulator_.model().state();
-  tf.header.stamp = stamp;
-  tf.header.frame_id = names_.odom_frame;
-  tf.child_frame_id = names_.base_frame;
-  tf.transform.translation.x = s.x;
-  tf.transform.translation.y = s.y;
-  tf.transform.translation.z = 0.0;
-  tf.transform.rotation.x = 0.0;
-  tf.transform.rotation.y = 0.0;
-  tf.transform.rotation.z = std::sin(s.phi / 2.0);
-  tf.transform.rotation.w = std::cos(s.phi / 2.0);
+  tf2::Quaternion rotation;
+  rotation.setRPY(0.0, 0.0, s.phi);
 
   // A new message each time: a published shared message is handed to in-process subscribers as is.
   auto odom = boost::make_shared<nav_msgs::Odometry>();
-  odom->header = tf.header;
+  odom->header.stamp = stamp;
+  odom->header.frame_id = names_.odom_frame;
   odom->child_frame_id = names_.base_frame;
   odom->pose.pose.position.x = s.x;
   odom->pose.pose.position.y = s.y;
-  odom->pose.pose.orientation = tf.transform.rotation;
+  odom->pose.pose.orientation = tf2::toMsg(rotation);
+  if (tf != nullptr)
+  {
+    tf->header = odom->header;
+    tf->child_frame_id = names_.base_frame;
+    tf->transform.translation.x = s.x;
+    tf->transform.translation.y = s.y;
+    tf->transform.translation.z = 0.0;
+    tf->transform.rotation = odom->pose.pose.orientation;
+  }
   odom->twist.twist.linear.x = s.v;
   odom->twist.twist.angular.z = s.omega;
   for (int i = 0; i < kCovarianceSide; ++i)

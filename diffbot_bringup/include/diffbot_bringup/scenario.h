@@ -3,6 +3,8 @@
 // ROS-free parts of the scenario runner: the scenario description (YAML), the per-goal samples and
 // their CSV file, and the per-goal summary metrics and summary.csv.
 
+#include <diffbot_msgs/planar.h>
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -20,13 +22,8 @@ constexpr const char* kSummaryCsvHeader =
 /// \brief File name of the summary inside results_dir.
 constexpr const char* kSummaryFileName = "summary.csv";
 
-/// \brief A planar pose in the odom frame.
-struct Pose2D
-{
-  double x = 0.0;    ///< [m]
-  double y = 0.0;    ///< [m]
-  double yaw = 0.0;  ///< heading phi [rad]
-};
+/// \brief A planar pose in the odom frame [m, m, rad].
+using diffbot_msgs::planar::Pose2D;
 
 /// \brief One goal of a scenario.
 struct ScenarioGoal
@@ -116,9 +113,6 @@ double pathLength(const std::vector<Sample>& samples);
 
 /// \brief Most negative (smallest) linear velocity of the samples [m/s]; NaN when there are none.
 double minLinearVelocity(const std::vector<Sample>& samples);
-
-/// \brief Yaw of a unit quaternion (rotation about z) [rad], in (-pi, pi].
-double yawFromQuaternion(double x, double y, double z, double w);
 
 /// \brief One row of summary.csv (see kSummaryCsvHeader).
 struct GoalSummary

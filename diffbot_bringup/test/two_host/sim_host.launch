@@ -12,6 +12,7 @@
 
   <group ns="$(arg ns)">
     <!-- the master keeps the parameters: the nodes of host B read them from there -->
+    <rosparam file="$(find diffbot_control)/config/posture_controller.yaml" command="load"/>
     <rosparam file="$(arg config)" command="load"/>
     <param name="realtime_factor" value="$(arg realtime_factor)" type="double"/>
     <param name="lockstep" value="$(arg lockstep)"/>

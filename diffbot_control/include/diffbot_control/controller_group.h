@@ -19,8 +19,8 @@ namespace diffbot_control
  * With `~robots` 0 (the default) one controller drives the robot of the node's namespace, its
  * dynamic_reconfigure server on the private namespace. With `~robots` N >= 1 (and `~robot_prefix`,
  * default "robot_") controller i drives the robot in `<ns>/<prefix><i>` (the namespaces of a
- * diffbot_sim fleet) with its reconfigure server in `~<prefix><i>`. The keys of diffbot.yaml are read
- * once, from the node's namespace, and shared by every controller.
+ * diffbot_sim fleet) with its reconfigure server in `~<prefix><i>`. The keys (posture_controller.yaml and the
+ * robot's wheel geometry) are read once, from the node's namespace, and shared by every controller.
  *
  * One timer serves every controller: it fires at each multiple of 1 / control_rate of ROS time, so
  * the ticks fall on the instants of a lockstep simulator's control ticks whatever the start time,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "diffbot_control/posture_law.h"
@@ -8,29 +9,41 @@
 namespace diffbot_control
 {
 
-/// Time the robot takes to stop after a zero command, used to decide that a goal is reached
-/// (see goalReached()): the default robot's wheel loop (10 ms time constant) with its saturated
-/// traction (3 m/s^2, ~40 rad/s^2) stops it from its usual final speeds within this [s].
-constexpr double kStoppingTime = 0.05;
+/// An unset optional velocity limit: no such limit [m/s] or [rad/s].
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+
+/// \brief What the controller publishes.
+enum class OutputType
+{
+  kWheelCmd,  ///< diffbot_msgs/WheelVelocities on wheel_cmd (stamped; required by lockstep)
+  kCmdVel     ///< geometry_msgs/Twist on cmd_vel (any diff-drive base)
+};
 
 /**
  * \brief Parameters of the posture controller; the names match the keys of
- *        diffbot_bringup/config/diffbot.yaml.
+ *        diffbot_control/config/posture_controller.yaml (gains, tolerances, timing) and of the robot's
+ *        own YAML (wheel geometry, velocity limits).
  */
 struct ControllerParams
 {
-  PostureGains gains;             ///< K1 [1/s], K2 [1/s], K3 [-]
-  double control_rate = 50.0;     ///< controller timer [Hz]
-  double xy_tolerance = 0.005;    ///< goal reached when rho is below this [m]
-  double yaw_tolerance = 0.02;    ///< ... and |goal yaw - yaw| below this [rad]
-  double max_wheel_speed = 6.0;   ///< largest commanded wheel speed [rad/s]
-  double odom_timeout = 0.5;      ///< command zero when odometry is older than this [s]
-  double wheel_radius = 0.033;    ///< r [m]
-  double wheel_separation = 0.16; ///< L [m]
-  bool lockstep = false;          ///< compute each tick from the odometry stamped at that tick
+  PostureGains gains;                        ///< K1 [1/s], K2 [1/s], K3 [-]
+  double control_rate = 50.0;                ///< controller timer [Hz]
+  double xy_tolerance = 0.005;               ///< goal reached when rho is below this [m]
+  double yaw_tolerance = 0.02;               ///< ... and |goal yaw - yaw| below this [rad]
+  /// ... and still within both after coasting on for this long with the measured velocity: the
+  /// time the robot takes to stop after a zero command [s] (see goalReached()).
+  double stopping_time = 0.05;
+  double odom_timeout = 0.5;                 ///< command zero when odometry is older than this [s]
+  double wheel_radius = 0.033;               ///< r [m]
+  double wheel_separation = 0.16;            ///< L [m]
+  VelocityLimits limits;                     ///< max_wheel_speed, max_linear_velocity, max_angular_velocity
+  bool lockstep = false;                     ///< compute each tick from the odometry stamped at that tick
+  OutputType output = OutputType::kWheelCmd;  ///< ~output
+  bool serve_move_base = true;               ///< ~serve_move_base: serve the move_base action
 
   /**
-   * \brief Checks every value: finite and > 0.
+   * \brief Checks every value: finite and > 0 (the optional velocity limits may be kNoLimit), and
+   *        that lockstep is not combined with the cmd_vel output.
    * \param key_prefix written before each key in the message, e.g. the namespace "/robot1/"
    * \return empty when valid, otherwise one line naming the first bad key and its value
    */
@@ -40,5 +53,16 @@ struct ControllerParams
   ///        the control ticks, shared by the controllers' timer and their lockstep tick test.
   int64_t controlPeriodNs() const;
 };
+
+/**
+ * \brief The ~output parameter's value as an OutputType.
+ * \param text "wheel_cmd" or "cmd_vel"
+ * \param[out] output set on success
+ * \return false for any other text
+ */
+bool parseOutputType(const std::string& text, OutputType& output);
+
+/// \brief The ~output value of an OutputType ("wheel_cmd" or "cmd_vel").
+const char* outputTypeName(OutputType output);
 
 }  // namespace diffbot_control

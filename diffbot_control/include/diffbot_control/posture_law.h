@@ -3,26 +3,20 @@
 // The posture control law of Cerkala et al. (2015), section III (after Aicardi et al. 1995), for a
 // goal of any position and orientation. ROS-free: plain doubles in SI units.
 
-#include <string>
+#include <diffbot_msgs/planar.h>
 
-#include "diffbot_sim/model_params.h"
+#include <limits>
+#include <string>
 
 namespace diffbot_control
 {
 
-using diffbot_sim::BodyVelocity;
-using diffbot_sim::WheelSpeeds;
+using diffbot_msgs::planar::BodyVelocity;
+using diffbot_msgs::planar::Pose2D;
+using diffbot_msgs::planar::WheelSpeeds;
 
 /// Below this |alpha| cos(alpha) sin(alpha) / alpha is taken from its Taylor series [rad].
 constexpr double kSmallAlpha = 1.0e-4;
-
-/// \brief A planar pose in the odom frame.
-struct Pose2D
-{
-  double x = 0.0;    ///< position [m]
-  double y = 0.0;    ///< position [m]
-  double yaw = 0.0;  ///< heading about +z [rad]
-};
 
 /// \brief The errors of the posture law, expressed in the goal's frame.
 struct PostureErrors
@@ -144,5 +138,26 @@ struct WheelCommand
  */
 WheelCommand limitWheelSpeeds(const BodyVelocity& body, double wheel_radius, double wheel_separation,
                               double max_wheel_speed);
+
+/// \brief The velocity limits of a robot; every limit must be > 0, the optional ones may be infinite.
+struct VelocityLimits
+{
+  double max_wheel_speed = 6.0;  ///< largest wheel speed magnitude [rad/s]
+  double max_linear_velocity = std::numeric_limits<double>::infinity();   ///< largest |v| [m/s]; inf: none
+  double max_angular_velocity = std::numeric_limits<double>::infinity();  ///< largest |omega| [rad/s]; inf: none
+};
+
+/**
+ * \brief Like limitWheelSpeeds(), with every limit at once: v and omega are scaled by one common
+ *        factor, the largest in (0, 1] that keeps both wheels, |v| and |omega| within their limits,
+ *        so the curvature omega / v of the path is kept.
+ * \param body requested v [m/s] and omega [rad/s]
+ * \param wheel_radius r [m], > 0
+ * \param wheel_separation L [m], > 0
+ * \param limits the limits, each > 0 (the optional ones may be infinite)
+ * \return the limited command; zero when an input is not finite or a geometry value or limit not > 0
+ */
+WheelCommand limitVelocity(const BodyVelocity& body, double wheel_radius, double wheel_separation,
+                           const VelocityLimits& limits);
 
 }  // namespace diffbot_control

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <diffbot_msgs/planar.h>
+
 #include <string>
 
 namespace diffbot_sim
@@ -50,37 +52,11 @@ struct ModelParams
   double maxLinearAcceleration() const;
 };
 
-/// \brief Angular velocities of the two wheels [rad/s].
-struct WheelSpeeds
-{
-  double right = 0.0;  ///< omega_R [rad/s]
-  double left = 0.0;   ///< omega_L [rad/s]
-};
-
-/// \brief Body velocities of the robot in base_link [m/s], [rad/s].
-struct BodyVelocity
-{
-  double v = 0.0;      ///< linear velocity along +x [m/s]
-  double omega = 0.0;  ///< angular velocity about +z [rad/s]
-};
-
-/**
- * \brief Wheel angular velocities of a body velocity (eq 2-3).
- * \param body linear [m/s] and angular [rad/s] velocity
- * \param wheel_radius r [m]
- * \param wheel_separation L [m]
- */
-WheelSpeeds wheelSpeedsFromBody(const BodyVelocity& body, double wheel_radius, double wheel_separation);
-
-/**
- * \brief Body velocity of the wheel angular velocities (eq 4).
- * \param wheels right and left wheel angular velocity [rad/s]
- * \param wheel_radius r [m]
- * \param wheel_separation L [m]
- */
-BodyVelocity bodyFromWheelSpeeds(const WheelSpeeds& wheels, double wheel_radius, double wheel_separation);
-
-/// \brief Wraps an angle to (-pi, pi] [rad].
-double wrapAngle(double angle);
+// The planar types and conversions shared with the controller (eq 2-4, angle wrapping).
+using diffbot_msgs::planar::BodyVelocity;
+using diffbot_msgs::planar::bodyFromWheelSpeeds;
+using diffbot_msgs::planar::WheelSpeeds;
+using diffbot_msgs::planar::wheelSpeedsFromBody;
+using diffbot_msgs::planar::wrapAngle;
 
 }  // namespace diffbot_sim

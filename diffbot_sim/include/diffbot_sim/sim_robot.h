@@ -77,9 +77,10 @@ public:
   /**
    * \brief Publishes odom and joint_states stamped `stamp` and fills the robot's TF odom->base_link.
    * \param stamp the simulated time of the current state [ROS time]
-   * \param[out] tf the transform to broadcast (the node sends every robot's in one message)
+   * \param[out] tf the transform to broadcast (the node sends every robot's in one message); null
+   *             when the node publishes no TF (~publish_tf false)
    */
-  void publish(const ros::Time& stamp, geometry_msgs::TransformStamped& tf);
+  void publish(const ros::Time& stamp, geometry_msgs::TransformStamped* tf);
 
   /**
    * \brief Lockstep: true when the robot need not be waited for at `tick`: a wheel_cmd stamped at

@@ -1,4 +1,5 @@
-// Unit tests of the goal validation (finite fields, quaternion length, planarity).
+// Unit tests of the shared planar helpers: the pose check of goals, odometry and initial poses
+// (finite fields, quaternion length, planarity), the quaternion yaw, angle wrapping.
 
 #include <gtest/gtest.h>
 
@@ -6,9 +7,11 @@
 #include <limits>
 #include <string>
 
-#include "diffbot_control/goal_check.h"
+#include "diffbot_msgs/planar.h"
 
-namespace diffbot_control
+namespace diffbot_msgs
+{
+namespace planar
 {
 namespace
 {
@@ -30,11 +33,11 @@ bool mentions(const std::string& text, const std::string& word)
   return text.find(word) != std::string::npos;
 }
 
-TEST(GoalCheck, PlanarGoalGivesPositionAndYaw)
+TEST(PlanarPose, PlanarGoalGivesPositionAndYaw)
 {
   for (double yaw : { -3.0, -1.0, 0.0, 0.5, 2.0, M_PI })
   {
-    const GoalCheck c = checkPlanarGoal(yawPose(0.1, -0.2, yaw));
+    const PoseCheck c = checkPlanarPose(yawPose(0.1, -0.2, yaw));
     ASSERT_TRUE(c.valid) << c.error;
     EXPECT_TRUE(c.warning.empty());
     EXPECT_EQ(c.pose.x, 0.1);
@@ -45,10 +48,10 @@ TEST(GoalCheck, PlanarGoalGivesPositionAndYaw)
   PoseInput negated = yawPose(0.0, 0.0, 1.0);
   negated.qz = -negated.qz;
   negated.qw = -negated.qw;
-  EXPECT_NEAR(checkPlanarGoal(negated).pose.yaw, 1.0, kExact);
+  EXPECT_NEAR(checkPlanarPose(negated).pose.yaw, 1.0, kExact);
 }
 
-TEST(GoalCheck, NonFiniteFieldsAreRefusedNamingTheField)
+TEST(PlanarPose, NonFiniteFieldsAreRefusedNamingTheField)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
@@ -68,7 +71,7 @@ TEST(GoalCheck, NonFiniteFieldsAreRefusedNamingTheField)
     {
       PoseInput p = yawPose(0.1, 0.1, 0.0);
       p.*c.field = bad;
-      const GoalCheck check = checkPlanarGoal(p, "target_pose.pose");
+      const PoseCheck check = checkPlanarPose(p, "target_pose.pose");
       EXPECT_FALSE(check.valid);
       EXPECT_TRUE(mentions(check.error, std::string("target_pose.pose.") + c.name)) << check.error;
       EXPECT_TRUE(mentions(check.error, "not finite")) << check.error;
@@ -76,66 +79,86 @@ TEST(GoalCheck, NonFiniteFieldsAreRefusedNamingTheField)
   }
 }
 
-TEST(GoalCheck, ZeroQuaternionIsRefused)
+TEST(PlanarPose, ZeroQuaternionIsRefused)
 {
   PoseInput p = yawPose(0.1, 0.1, 0.0);
   p.qw = 0.0;
-  const GoalCheck c = checkPlanarGoal(p);
+  const PoseCheck c = checkPlanarPose(p);
   EXPECT_FALSE(c.valid);
   EXPECT_TRUE(mentions(c.error, "pose.orientation")) << c.error;
   EXPECT_TRUE(mentions(c.error, "zero length")) << c.error;
 }
 
-TEST(GoalCheck, NearlyUnitQuaternionIsNormalisedWithWarning)
+TEST(PlanarPose, NearlyUnitQuaternionIsNormalisedWithWarning)
 {
   for (double length : { 0.995, 1.0099 })
   {
-    const GoalCheck c = checkPlanarGoal(yawPose(0.0, 0.0, 0.8, length));
+    const PoseCheck c = checkPlanarPose(yawPose(0.0, 0.0, 0.8, length));
     ASSERT_TRUE(c.valid) << c.error;
     EXPECT_TRUE(mentions(c.warning, "normalised")) << c.warning;
     EXPECT_TRUE(mentions(c.warning, "orientation")) << c.warning;
     EXPECT_NEAR(c.pose.yaw, 0.8, kExact);
   }
   // Rounding-level deviations pass silently.
-  const GoalCheck exact = checkPlanarGoal(yawPose(0.0, 0.0, 0.8, 1.0 + 1e-9));
+  const PoseCheck exact = checkPlanarPose(yawPose(0.0, 0.0, 0.8, 1.0 + 1e-9));
   EXPECT_TRUE(exact.valid);
   EXPECT_TRUE(exact.warning.empty());
 }
 
-TEST(GoalCheck, QuaternionFarFromUnitIsRefused)
+TEST(PlanarPose, QuaternionFarFromUnitIsRefused)
 {
   for (double length : { 0.5, 0.98, 1.02, 2.0 })
   {
-    const GoalCheck c = checkPlanarGoal(yawPose(0.0, 0.0, 0.8, length));
+    const PoseCheck c = checkPlanarPose(yawPose(0.0, 0.0, 0.8, length));
     EXPECT_FALSE(c.valid) << length;
     EXPECT_TRUE(mentions(c.error, "orientation has length")) << c.error;
   }
 }
 
-TEST(GoalCheck, TiltedQuaternionIsRefused)
+TEST(PlanarPose, TiltedQuaternionIsRefused)
 {
   // Rotation of 0.2 rad about x: the robot would lie on its side.
   PoseInput p;
   p.qx = std::sin(0.1);
   p.qw = std::cos(0.1);
-  const GoalCheck c = checkPlanarGoal(p);
+  const PoseCheck c = checkPlanarPose(p);
   EXPECT_FALSE(c.valid);
   EXPECT_TRUE(mentions(c.error, "tilts")) << c.error;
-  EXPECT_NEAR(quaternionTilt(p.qx, p.qy, p.qz, p.qw), 0.2, kExact);
+  EXPECT_NEAR(quaternionTilt(p.qx, p.qy), 0.2, kExact);
   // Upside down: rotation of pi about y.
   PoseInput flipped;
   flipped.qy = 1.0;
   flipped.qw = 0.0;
-  EXPECT_FALSE(checkPlanarGoal(flipped).valid);
-  // A tilt below kMaxGoalTilt is accepted.
+  EXPECT_FALSE(checkPlanarPose(flipped).valid);
+  // A tilt below kMaxTilt is accepted.
   PoseInput slight;
-  slight.qx = std::sin(0.25 * kMaxGoalTilt);
-  slight.qw = std::cos(0.25 * kMaxGoalTilt);
-  EXPECT_TRUE(checkPlanarGoal(slight).valid);
+  slight.qx = std::sin(0.25 * kMaxTilt);
+  slight.qw = std::cos(0.25 * kMaxTilt);
+  EXPECT_TRUE(checkPlanarPose(slight).valid);
+}
+
+TEST(PlanarPose, QuaternionYawOfBothSignsAndPi)
+{
+  for (const double yaw : { 0.0, 0.5, -1.2, 3.0, -3.0 })
+  {
+    EXPECT_NEAR(quaternionYaw(0.0, 0.0, std::sin(yaw / 2.0), std::cos(yaw / 2.0)), yaw, kExact) << yaw;
+  }
+  // q and -q are the same rotation; pi maps to +pi (range (-pi, pi]).
+  EXPECT_NEAR(quaternionYaw(0.0, 0.0, -std::sin(0.5), -std::cos(0.5)), 1.0, kExact);
+  EXPECT_NEAR(quaternionYaw(0.0, 0.0, 1.0, 0.0), M_PI, kExact);
+}
+
+TEST(PlanarPose, StripSlashRemovesOnlyALeadingSlash)
+{
+  EXPECT_EQ(stripSlash("/odom"), "odom");
+  EXPECT_EQ(stripSlash("odom"), "odom");
+  EXPECT_EQ(stripSlash("robot_1/odom"), "robot_1/odom");
+  EXPECT_EQ(stripSlash(""), "");
 }
 
 }  // namespace
-}  // namespace diffbot_control
+}  // namespace planar
+}  // namespace diffbot_msgs
 
 int main(int argc, char** argv)
 {

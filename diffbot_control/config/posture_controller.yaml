@@ -1,0 +1,21 @@
+# posture_controller_node: the gains, tolerances and timing of the paper's posture law (Cerkala et
+# al. 2015, section III), for any robot. Loaded into the robot's namespace by
+# diffbot_control/launch/controller.launch and diffbot_bringup/launch/diffbot.launch, before the
+# robot's own YAML (which gives wheel_radius, wheel_separation, max_wheel_speed and optional
+# max_linear_velocity / max_angular_velocity, and may override any key here).
+#
+# The paper gives no gains. K1 and K2 scaled together (K3 fixed) trace the same path faster until
+# the velocity limits; 2 / 6 / 2 reaches the paper's points in 3-6 s and keeps the reversing start
+# for A (1 / 3 / 2 takes 6-10 s). All three must be > 0 (Lyapunov argument of Aicardi et al.).
+K1: 2.0                      # gain on rho in v = K1 rho cos(alpha) [1/s]
+K2: 6.0                      # gain on alpha in omega (eq 24) [1/s]
+K3: 2.0                      # weight of delta in omega (eq 24) [-]
+control_rate: 50.0           # controller timer [Hz]
+xy_tolerance: 0.005          # goal reached when rho below this [m]
+yaw_tolerance: 0.02          # ... and |goal yaw - yaw| below this [rad]
+# ... and still within both after coasting on for stopping_time with the measured velocity: the time
+# the robot needs to stop after a zero command [s]. 0.05 s covers a wheel loop of ~10 ms time
+# constant at 2.5 m/s^2 from the final speeds of a goal (diffbot.yaml's robot); a real base with a
+# slower velocity loop wants more (turtlebot3_burger.yaml).
+stopping_time: 0.05
+odom_timeout: 0.5            # controller commands zero when odometry is older than this [s]
