@@ -18,6 +18,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -44,6 +45,7 @@ constexpr double kStartupTimeout = 10.0;     // wall deadline for connections [s
 constexpr double kWallCap = 60.0;            // wall cap of any single wait [s]
 constexpr double kReachDeadline = 20.0;      // sim deadline to reach a goal [s]
 constexpr double kReactionTime = 0.2;        // sim time for the controller to react to an input [s]
+constexpr double kQuietWindow = 1.0;         // sim time watched for commands that must not come [s]
 constexpr double kRefusalDeadline = 20.0;    // sim deadline for a refusal, including the 1 s wall tf2 wait [s]
 constexpr double kXyTolerance = 0.005;       // as in posture_controller_node.test [m]
 constexpr double kYawTolerance = 0.02;       // as in posture_controller_node.test [rad]
@@ -346,7 +348,7 @@ std::unique_ptr<GoToPoseClient> PostureControllerNode::main_client_;
 std::unique_ptr<GoToPoseClient> PostureControllerNode::other_client_;
 
 // Must stay the first test: nothing has published odometry yet.
-TEST_F(PostureControllerNode, NothingIsCommandedBeforeTheFirstOdometry)
+TEST_F(PostureControllerNode, NothingIsCommandedBeforeTheFirstOdometryNorWhileIdle)
 {
   World& w = *world_;
   w.publish_odom_ = false;
@@ -356,9 +358,27 @@ TEST_F(PostureControllerNode, NothingIsCommandedBeforeTheFirstOdometry)
   EXPECT_EQ(w.wheel_count_, 0u);
   w.publish_odom_ = true;
   ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::IDLE); }, kReactionTime));
-  EXPECT_GT(w.wheel_count_, 0u);
+  // Idle and not in lockstep: quiet, as move_base is (teleop may drive the robot meanwhile).
+  w.runFor(kQuietWindow);
+  EXPECT_TRUE(w.stateIs(ControllerState::IDLE));
+  EXPECT_EQ(w.wheel_count_, 0u);
+}
+
+TEST_F(PostureControllerNode, OneZeroCommandWhenAGoalIsReachedThenQuiet)
+{
+  World& w = *world_;
+  w.placeRobot(0.0, 0.0, 0.0);
+  w.goal_pub_.publish(makeGoal(0.05, 0.02, 0.0));
+  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE) && w.stateGoalIs(0.05, 0.02); },
+                         kReactionTime));
+  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::REACHED); }, kReachDeadline));
+  w.runFor(kReactionTime);
   EXPECT_EQ(w.wheel_.right, 0.0);
   EXPECT_EQ(w.wheel_.left, 0.0);
+  const size_t after_reached = w.wheel_count_;
+  w.runFor(kQuietWindow);
+  EXPECT_TRUE(w.stateIs(ControllerState::REACHED));
+  EXPECT_EQ(w.wheel_count_, after_reached) << "commands while holding a reached goal";
 }
 
 TEST_F(PostureControllerNode, TopicGoalReachesPaperPointAReversingFirst)
@@ -408,11 +428,11 @@ TEST_F(PostureControllerNode, ActionGoalSucceedsWithResultAndFeedback)
   EXPECT_GT(feedback_count, 0u);
   EXPECT_LT(std::hypot(w.x_ - 0.1, w.y_ - 0.1), kXyTolerance);
   EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(0.5 - w.yaw_)), kYawTolerance);
-  // One log line per reached goal: A on the topic, then this one.
-  EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::INFO, "reached after") >= 2; },
+  // One log line per reached goal: the near goal of OneZeroCommand..., A on the topic, then this one.
+  EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::INFO, "reached after") >= 3; },
                          kReactionTime));
   w.runFor(kReactionTime);
-  EXPECT_EQ(w.logsContaining(rosgraph_msgs::Log::INFO, "reached after"), 2u);
+  EXPECT_EQ(w.logsContaining(rosgraph_msgs::Log::INFO, "reached after"), 3u);
 }
 
 TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
@@ -572,8 +592,10 @@ TEST_F(PostureControllerNode, CancelStopsTheRobot)
   EXPECT_EQ(w.wheel_.right, 0.0);
   EXPECT_EQ(w.wheel_.left, 0.0);
   const double x = w.x_;
+  const size_t after_cancel = w.wheel_count_;
   w.runFor(kReactionTime);
   EXPECT_EQ(w.x_, x);
+  EXPECT_EQ(w.wheel_count_, after_cancel) << "commands after the one zero that ended the goal";
 }
 
 TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds)
@@ -581,6 +603,12 @@ TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds
   // A lockstep simulator stops at every multiple of the control period until a wheel_cmd stamped
   // with that time arrives. Here the world does the same, from a clock moved off the grid first.
   World& w = *world_;
+  // Commands flow while a goal is driven: a far goal, the robot frozen, so it stays ACTIVE.
+  w.moving_ = false;
+  w.placeRobot(0.0, 0.0, 0.0);
+  w.goal_pub_.publish(makeGoal(5.0, 0.0, 0.0));
+  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE) && w.stateGoalIs(5.0, 0.0); },
+                         kReactionTime));
   w.time_ += 0.003;
   w.runFor(kReactionTime);
   w.time_ = std::ceil(w.time_ / kWorldStep) * kWorldStep;  // back on the 10 ms grid of the clock
@@ -611,6 +639,7 @@ TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds
       }
     }
   }
+  w.moving_ = true;
 }
 
 TEST_F(PostureControllerNode, StaleOdometryStopsTheRobotAndControlRecovers)
@@ -684,22 +713,28 @@ struct BadParamCase
   std::string key;
   std::optional<XmlRpc::XmlRpcValue> value;  ///< empty: the key is missing
   std::string expected;                     ///< text the single output line must contain
+  std::string output;                       ///< the node's ~output (empty: not set)
 };
 
 TEST_F(PostureControllerNode, BadParametersExitNonZeroWithOneLineNamingTheKey)
 {
-  const char* keys[] = { "wheel_radius", "wheel_separation", "chassis_mass", "wheel_mass", "chassis_inertia",
-                         "wheel_inertia", "wheel_inertia_diameter", "com_offset", "wheel_loop_gain",
-                         "max_traction_force", "K1", "K2", "K3", "control_rate", "xy_tolerance", "yaw_tolerance",
-                         "max_wheel_speed", "odom_timeout" };
+  // Everything the controller reads: the wheel geometry and its own keys (none of the simulator's).
+  const char* keys[] = { "wheel_radius", "wheel_separation", "K1", "K2", "K3", "control_rate", "xy_tolerance",
+                         "yaw_tolerance", "stopping_time", "max_wheel_speed", "odom_timeout" };
   const std::vector<BadParamCase> cases = {
-    { "K1", XmlRpc::XmlRpcValue(-1.0), "parameter '/bad0/K1' = -1 is invalid" },
-    { "K2", std::nullopt, "parameter '/bad1/K2' is missing" },
-    { "K3", XmlRpc::XmlRpcValue("strong"), "parameter '/bad2/K3' = " },
-    { "control_rate", XmlRpc::XmlRpcValue(0), "parameter '/bad3/control_rate' = 0 is invalid" },
-    { "odom_timeout", XmlRpc::XmlRpcValue(-0.5), "parameter '/bad4/odom_timeout' = -0.5 is invalid" },
-    { "wheel_radius", XmlRpc::XmlRpcValue(0.0), "parameter 'wheel_radius' = 0 is invalid" },
-    { "xy_tolerance", XmlRpc::XmlRpcValue(true), "parameter '/bad6/xy_tolerance' = " },
+    { "K1", XmlRpc::XmlRpcValue(-1.0), "parameter '/bad0/K1' = -1 is invalid", "" },
+    { "K2", std::nullopt, "parameter '/bad1/K2' is missing", "" },
+    { "K3", XmlRpc::XmlRpcValue("strong"), "parameter '/bad2/K3' = ", "" },
+    { "control_rate", XmlRpc::XmlRpcValue(0), "parameter '/bad3/control_rate' = 0 is invalid", "" },
+    { "odom_timeout", XmlRpc::XmlRpcValue(-0.5), "parameter '/bad4/odom_timeout' = -0.5 is invalid", "" },
+    { "wheel_radius", XmlRpc::XmlRpcValue(0.0), "parameter '/bad5/wheel_radius' = 0 is invalid", "" },
+    { "xy_tolerance", XmlRpc::XmlRpcValue(true), "parameter '/bad6/xy_tolerance' = ", "" },
+    { "stopping_time", XmlRpc::XmlRpcValue(0.0), "parameter '/bad7/stopping_time' = 0 is invalid", "" },
+    { "max_linear_velocity", XmlRpc::XmlRpcValue(-0.2), "parameter '/bad8/max_linear_velocity' = -0.2 is invalid", "" },
+    // A Twist has no stamp: lockstep needs wheel_cmd.
+    { "lockstep", XmlRpc::XmlRpcValue(true), "'~output' = 'cmd_vel' cannot be used with '/bad9/lockstep' = true",
+      "cmd_vel" },
+    { "K1", XmlRpc::XmlRpcValue(2.0), "parameter '/bad10/bad_params_10/output' = 'spin' is invalid", "spin" },
   };
   for (size_t i = 0; i < cases.size(); ++i)
   {
@@ -717,6 +752,14 @@ TEST_F(PostureControllerNode, BadParametersExitNonZeroWithOneLineNamingTheKey)
       {
         ros::param::set(ns + "/" + key, *c.value);
       }
+    }
+    if (std::find(std::begin(keys), std::end(keys), c.key) == std::end(keys) && c.value)
+    {
+      ros::param::set(ns + "/" + c.key, *c.value);  // an optional key
+    }
+    if (!c.output.empty())
+    {
+      ros::param::set(ns + "/bad_params_" + std::to_string(i) + "/output", c.output);
     }
     const std::string command = std::string(POSTURE_CONTROLLER_EXECUTABLE) + " __ns:=" + ns +
                                 " __name:=bad_params_" + std::to_string(i) + " 2>&1";
