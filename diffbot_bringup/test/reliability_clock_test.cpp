@@ -3,10 +3,11 @@
 //
 // ClockStart (reliability_clock_start.test, the follower simulator and the posture controller):
 // before the first /clock, nothing is published on odom, joint_states or wheel_cmd and both nodes
-// stay alive; after the first /clock at kFirstClock, the first odometry is stamped within one odom
-// period of it, the controller's first tick within one control period of it, and the first
-// wheel_cmd within one control period after the first odometry (the controller commands nothing
-// before it has odometry, by design: PostureController::publishControl).
+// stay alive; a goal sent then is accepted; after the first /clock at kFirstClock, the first
+// odometry is stamped within one odom period of it, the controller's first tick within one control
+// period of it, and the first wheel_cmd (driving to that goal: the controller commands only while
+// a goal is driven) within one control period after the first odometry (the controller commands
+// nothing before it has odometry, by design: PostureController::publishControl).
 //
 // FollowerJump (reliability_clock_jump.test, the follower simulator alone): the clock runs, then
 // jumps back by 100 s; odometry and TF resume on the new timeline within two odom periods of sim
@@ -16,6 +17,7 @@
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/WheelVelocities.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -158,6 +160,7 @@ protected:
   static constexpr double kFirstClock = 1000.0;   ///< the first /clock the test publishes [s, sim]
   static constexpr double kSilentWindow = 1.0;    ///< wall window asserting that nothing is published [s]
   static constexpr double kStartSpan = 0.5;       ///< sim span the clock runs after its first value [s]
+  static constexpr double kGoalDistance = 0.5;    ///< the goal ahead, not reached within kStartSpan [m]
 
   void SetUp() override
   {
@@ -212,6 +215,20 @@ TEST_F(ClockStart, NothingBeforeTheFirstClockThenBothNodesStartWithinOnePeriod)
   EXPECT_EQ(joints_.count(), 0u) << "joint_states before the first /clock";
   EXPECT_EQ(wheel_.count(), 0u) << "a wheel command before the first /clock";
   ASSERT_TRUE(nodesUp()) << "a node died while waiting for /clock";
+
+  // A goal, so that commands are due once odometry comes (idle, the controller is quiet). Latched:
+  // it reaches the controller whenever the connection is up. Accepted before the first /clock.
+  ros::Publisher goal_pub = nh_.advertise<geometry_msgs::PoseStamped>("goal", 1, true);
+  goal_pub.publish(diffbot_test::makeGoal(kGoalDistance, 0.0));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const auto status = action_status_.get();
+        return status && !status->status_list.empty() &&
+               status->status_list.back().status == actionlib_msgs::GoalStatus::ACTIVE;
+      },
+      kWallTimeout))
+      << "the goal was not accepted before the first /clock";
+  EXPECT_EQ(wheel_.count(), 0u) << "a wheel command before the first /clock and odometry";
 
   // The first /clock, then 1 ms steps. At every odom (control) period the clock is held until the
   // odometry (controller_state) of that time arrived, so a slow machine cannot shift the stamps.

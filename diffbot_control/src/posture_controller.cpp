@@ -237,15 +237,25 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
 }
 void PostureController::topicGoalCallback(const ros::MessageEvent<const geometry_msgs::PoseStamped>& event)
 {
+  // Stored; the next tick forwards the newest (forwardTopicGoal): a burst of topic goals becomes
+  // at most one action goal per control period, and nothing queues up.
+  queued_topic_goal_ = event.getConstMessage();
+}
+
+void PostureController::forwardTopicGoal(const ros::Time& now)
+{
+  if (!queued_topic_goal_)
+  {
+    return;
+  }
   // As move_base does with move_base_simple/goal: the pose becomes a goal of the action, so it has
   // an id in go_to_pose/status, can be cancelled on go_to_pose/cancel and ends in go_to_pose/result.
   auto action_goal = boost::make_shared<diffbot_msgs::GoToPoseActionGoal>();
-  action_goal->header.stamp = ros::Time::now();
+  action_goal->header.stamp = now;
   action_goal->goal_id = goal_ids_.generateID();
-  action_goal->goal.target_pose = *event.getConstMessage();
-  ROS_INFO("goal on %s from %s: forwarded as go_to_pose goal '%s'",
-           event.getConnectionHeader().count("topic") ? event.getConnectionHeader().at("topic").c_str() : "a topic",
-           event.getPublisherName().c_str(), action_goal->goal_id.id.c_str());
+  action_goal->goal.target_pose = *queued_topic_goal_;
+  queued_topic_goal_.reset();
+  ROS_INFO("topic goal forwarded as go_to_pose goal '%s'", action_goal->goal_id.id.c_str());
   action_goal_pub_.publish(action_goal);
 }
 
@@ -617,6 +627,7 @@ void PostureController::statusDiagnostics(diagnostic_updater::DiagnosticStatusWr
 
 void PostureController::timerTick(const ros::Time& now)
 {
+  forwardTopicGoal(now);
   if (!params_.lockstep)
   {
     controlStep(now);

@@ -67,8 +67,12 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
   reader.readDouble("odom_rate", settings.odom_rate);
   reader.readDouble("command_timeout", settings.command_timeout);
   reader.readDouble("realtime_factor", settings.realtime_factor);
-  reader.readDouble("control_rate", settings.control_rate);
   reader.readBool("lockstep", settings.lockstep, false);
+  if (settings.lockstep)
+  {
+    // The controller's key (diffbot_control/config/posture_controller.yaml): the period to wait at.
+    reader.readDouble("control_rate", settings.control_rate);
+  }
   reader.readDouble("lockstep_timeout", settings.lockstep_timeout, settings.lockstep_timeout);
   if (reader.ok())
   {

@@ -139,8 +139,11 @@ private:
   };
 
   void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
-  /// A goal on the `goal` or `move_base_simple/goal` topic: forwarded as a go_to_pose goal.
+  /// A goal on the `goal` or `move_base_simple/goal` topic: kept for forwardTopicGoal().
   void topicGoalCallback(const ros::MessageEvent<const geometry_msgs::PoseStamped>& event);
+  /// Publishes the newest topic goal, if any, as a go_to_pose goal (with a new id) to this node's
+  /// own action server. \param now the control tick [ROS time]
+  void forwardTopicGoal(const ros::Time& now);
   void actionGoalCallback(GoalHandle handle);
   void actionCancelCallback(GoalHandle handle);
   void moveBaseGoalCallback(MoveBaseHandle handle);
@@ -225,6 +228,7 @@ private:
   std::string odom_frame_ = kDefaultOdomFrame;
   bool odom_stale_ = false;
 
+  geometry_msgs::PoseStamped::ConstPtr queued_topic_goal_;  ///< newest topic goal, until the next tick
   std::optional<Goal> active_;   ///< the goal being driven to or held
   std::optional<Goal> pending_;  ///< a valid goal waiting for tf2
 };
