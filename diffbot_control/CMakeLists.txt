@@ -140,4 +140,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_lockstep_clock_lag test/lockstep_clock_lag.test test/test_lockstep_clock_lag.cpp)
   target_link_libraries(test_lockstep_clock_lag ${catkin_LIBRARIES})
   add_dependencies(test_lockstep_clock_lag posture_controller_node ${catkin_EXPORTED_TARGETS})
+
+  # controller.launch alone (cmd_vel, wall time) driving a kinematic fake base that the test plays.
+  add_rostest_gtest(test_controller_standalone test/controller_standalone.test test/test_controller_standalone.cpp)
+  target_link_libraries(test_controller_standalone ${catkin_LIBRARIES})
+  add_dependencies(test_controller_standalone posture_controller_node ${catkin_EXPORTED_TARGETS})
 endif()
