@@ -105,6 +105,19 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(control_integration_test test/control_integration.test test/control_integration_test.cpp)
   target_link_libraries(control_integration_test ${catkin_LIBRARIES})
   add_dependencies(control_integration_test ${catkin_EXPORTED_TARGETS})
+  # diffbot.launch as a drop-in base (wheel_cmd output, real time): teleop on cmd_vel with the idle
+  # controller quiet and no conflict, topic goals cancelled on go_to_pose/cancel (by id and by an
+  # empty GoalID), a move_base client's goal reached, initialpose teleports and refuses a NaN.
+  find_package(move_base_msgs REQUIRED)
+  add_rostest_gtest(drop_in_base_test test/drop_in_base.test test/drop_in_base_test.cpp)
+  target_include_directories(drop_in_base_test PRIVATE ${move_base_msgs_INCLUDE_DIRS})
+  target_link_libraries(drop_in_base_test ${catkin_LIBRARIES})
+  add_dependencies(drop_in_base_test ${catkin_EXPORTED_TARGETS})
+  # diffbot.launch with output:=cmd_vel: the four paper points through the simulator's cmd_vel,
+  # nothing on wheel_cmd; and ~output cmd_vel with lockstep refused at start.
+  add_rostest_gtest(cmd_vel_output_test test/cmd_vel_output.test test/cmd_vel_output_test.cpp)
+  target_link_libraries(cmd_vel_output_test ${catkin_LIBRARIES})
+  add_dependencies(cmd_vel_output_test ${catkin_EXPORTED_TARGETS})
   # ==== end section: controller integration tests ================================
 
   # ==== section: scenario tests (owner: runner) ==================================
