@@ -39,4 +39,6 @@
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>urdf</test_depend>
+  <test_depend>move_base_msgs</test_depend>
+  <test_depend>rostopic</test_depend>
 </package>

@@ -85,7 +85,7 @@ private:
 struct CommandReport
 {
   uint8_t level = 0;    ///< diagnostic_msgs::DiagnosticStatus level
-  std::string message;  ///< summary: "commanded", "idle: ...", "several nodes publish wheel_cmd: braking"
+  std::string message;  ///< summary: "commanded", "idle: ...", "several nodes publish wheel_cmd/cmd_vel: braking"
   std::string sources;  ///< the nodes that commanded within command_timeout, comma separated
 };
 

@@ -16,8 +16,8 @@
 
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <diffbot_msgs/ControllerState.h>
+#include <diffbot_msgs/GoToPoseAction.h>
 #include <diffbot_msgs/WheelVelocities.h>
-#include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -216,10 +216,14 @@ TEST_F(ClockStart, NothingBeforeTheFirstClockThenBothNodesStartWithinOnePeriod)
   EXPECT_EQ(wheel_.count(), 0u) << "a wheel command before the first /clock";
   ASSERT_TRUE(nodesUp()) << "a node died while waiting for /clock";
 
-  // A goal, so that commands are due once odometry comes (idle, the controller is quiet). Latched:
-  // it reaches the controller whenever the connection is up. Accepted before the first /clock.
-  ros::Publisher goal_pub = nh_.advertise<geometry_msgs::PoseStamped>("goal", 1, true);
-  goal_pub.publish(diffbot_test::makeGoal(kGoalDistance, 0.0));
+  // A goal, so that commands are due once odometry comes (idle, the controller is quiet). Through
+  // the action (a topic goal is forwarded at a control tick, and there is none before /clock).
+  // Latched: it reaches the controller whenever the connection is up. Accepted before the first /clock.
+  ros::Publisher goal_pub = nh_.advertise<diffbot_msgs::GoToPoseActionGoal>("go_to_pose/goal", 1, true);
+  diffbot_msgs::GoToPoseActionGoal goal;
+  goal.goal_id.id = "clock_start";
+  goal.goal.target_pose = diffbot_test::makeGoal(kGoalDistance, 0.0);
+  goal_pub.publish(goal);
   ASSERT_TRUE(waitFor(
       [&] {
         const auto status = action_status_.get();

@@ -160,7 +160,7 @@ void SimRobot::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& s
 {
   if (simulator_.conflict())
   {
-    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "several nodes publish wheel_cmd: braking");
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "several nodes publish wheel_cmd/cmd_vel: braking");
   }
   else if (simulator_.watchdogActive())
   {
@@ -181,12 +181,24 @@ void SimRobot::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& s
 
 void SimRobot::advancePeriod()
 {
+  const WheelSpeeds before = simulator_.model().wheelReferences();
   simulator_.advancePeriod();
   const bool active = simulator_.watchdogActive();
   if (active && !watchdog_was_active_)
   {
-    ROS_WARN("%sno wheel command for %.3f s (command_timeout): wheel references set to zero", log_prefix_.c_str(),
-             simulator_.settings().command_timeout);
+    if (before.right != 0.0 || before.left != 0.0)
+    {
+      // The commander stopped while it drove the robot: worth a warning.
+      ROS_WARN("%sno wheel command for %.3f s (command_timeout) while the references were (%g, %g) rad/s: set to "
+               "zero, the robot brakes",
+               log_prefix_.c_str(), simulator_.settings().command_timeout, before.right, before.left);
+    }
+    else
+    {
+      // The normal idle state: the last command was zero (a controller ends its goals so).
+      ROS_DEBUG("%sno wheel command for %.3f s (command_timeout): idle, references zero", log_prefix_.c_str(),
+                simulator_.settings().command_timeout);
+    }
   }
   watchdog_was_active_ = active;
 }
