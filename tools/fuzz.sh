@@ -29,12 +29,11 @@ mkdir -p "$results" "$work/bin" "$work/artifacts"
 
 flags=(-std=c++17 -O1 -g -fno-omit-frame-pointer -Wall -Wextra
   -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-  -I"$root/diffbot_sim/include" -I"$root/diffbot_control/include" -I"$root/diffbot_sim/fuzz" -I"$root/diffbot_sim/test"
+  -I"$root/diffbot_msgs/include" -I"$root/diffbot_sim/include" -I"$root/diffbot_control/include" -I"$root/diffbot_sim/fuzz" -I"$root/diffbot_sim/test"
   -isystem /usr/include/eigen3)
 sim_core=("$root/diffbot_sim/src/diff_drive_model.cpp" "$root/diffbot_sim/src/model_params.cpp"
   "$root/diffbot_sim/src/simulator.cpp")
-control_core=("$root/diffbot_control/src/controller_params.cpp" "$root/diffbot_control/src/goal_check.cpp"
-  "$root/diffbot_control/src/posture_law.cpp")
+control_core=("$root/diffbot_control/src/controller_params.cpp" "$root/diffbot_control/src/posture_law.cpp")
 
 # write_junit <target> <seconds taken> <failure message or empty> <log file>
 write_junit() {
@@ -87,8 +86,7 @@ fi
 for name in "${targets[@]}"; do
   case "$name" in
     fuzz_model) run_target "$name" "$root/diffbot_sim/fuzz/fuzz_model.cpp" "${sim_core[@]}" ;;
-    fuzz_law) run_target "$name" "$root/diffbot_control/fuzz/fuzz_law.cpp" "${control_core[@]}" \
-      "$root/diffbot_sim/src/model_params.cpp" ;;
+    fuzz_law) run_target "$name" "$root/diffbot_control/fuzz/fuzz_law.cpp" "${control_core[@]}" ;;
     *) write_junit "$name" 0 "tools/fuzz.sh lists $name but knows no sources for it" ""; status=1 ;;
   esac
 done

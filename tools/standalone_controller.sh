@@ -25,15 +25,19 @@ junit() { /usr/bin/python3 "$root/tools/junit.py" "$out/$1" "standalone" "$2" "$
 
 # A clean environment: only the system's ROS (Debian installs it in /usr), none of our other
 # workspaces on CMAKE_PREFIX_PATH or ROS_PACKAGE_PATH, so a hidden dependency would fail the build.
-clean_env=(env -i HOME="$HOME" PATH="$PATH" LANG=C.UTF-8 ROS_MASTER_URI="${ROS_MASTER_URI:-}"
-  ROS_IP="${ROS_IP:-}" ROS_HOSTNAME="${ROS_HOSTNAME:-}" DIFFBOT_PRIVATE_ROS="${DIFFBOT_PRIVATE_ROS:-}")
+# The run's network settings (tools/private_ros.sh) are kept: only those that are set (roscpp
+# refuses an empty ROS_HOSTNAME).
+clean_env=(env -i HOME="$HOME" PATH="$PATH" LANG=C.UTF-8)
+for var in ROS_MASTER_URI ROS_IP ROS_HOSTNAME DIFFBOT_PRIVATE_ROS; do
+  [ -z "${!var:-}" ] || clean_env+=("$var=${!var}")
+done
 start=$SECONDS
 if "${clean_env[@]}" SKIP_INSTALL=1 DIFFBOT_WS="$ws" DIFFBOT_PACKAGES="diffbot_msgs diffbot_control" \
   "$root/tools/setup.sh" >"$ws/setup.log" 2>&1 &&
   "${clean_env[@]}" bash -c "source '$ws/devel/setup.bash' && make -C '$ws/build' -j$(nproc) tests" \
     >"$ws/tests_build.log" 2>&1; then
-  present="$(ls "$ws/src")"
-  if [ "$(echo "$present" | paste -sd ' ' -)" != "diffbot_control diffbot_msgs" ] ||
+  present="$(find "$ws/src" -mindepth 1 -maxdepth 1 -xtype d -printf '%f\n' | sort | paste -sd ' ' -)"
+  if [ "$present" != "diffbot_control diffbot_msgs" ] ||
     [ -e "$ws/devel/share/diffbot_sim" ]; then
     junit build.xml build failed "$((SECONDS - start))" "the workspace holds more than diffbot_msgs and diffbot_control: $present" ""
   else
