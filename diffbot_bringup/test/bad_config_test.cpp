@@ -11,50 +11,14 @@
 #include <sstream>
 #include <string>
 
+#include "ros_fixture.h"
+
 namespace
 {
-constexpr int kNodeTimeout = 30;  ///< longest time a failing node may take to exit [s, wall]
-constexpr int kTimeoutExitCode = 124;  ///< exit code of timeout(1) when it had to kill the node [-]
-
-struct Outcome
-{
-  int exit_code = -1;
-  std::string output;
-};
-
-/// Runs a node in a namespace, waits for it to exit (bounded by timeout(1)) and returns its output.
-Outcome runNode(const std::string& package, const std::string& type, const std::string& ns)
-{
-  const std::string command = "timeout " + std::to_string(kNodeTimeout) + " rosrun " + package + " " + type +
-                              " __ns:=" + ns + " 2>&1";
-  Outcome outcome;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr)
-  {
-    return outcome;
-  }
-  std::array<char, 512> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr)
-  {
-    outcome.output += buffer.data();
-  }
-  const int status = pclose(pipe);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return outcome;
-}
-
-/// Lines of the output that are errors (ROS_ERROR / ROS_FATAL).
-int errorLines(const std::string& output)
-{
-  std::istringstream lines(output);
-  std::string line;
-  int count = 0;
-  while (std::getline(lines, line))
-  {
-    count += (line.find("[FATAL]") != std::string::npos || line.find("[ERROR]") != std::string::npos) ? 1 : 0;
-  }
-  return count;
-}
+using diffbot_test::errorLines;
+using diffbot_test::kTimeoutExitCode;
+using diffbot_test::NodeOutcome;
+using diffbot_test::runNode;
 
 struct BadCase
 {
@@ -85,10 +49,10 @@ TEST_P(BadConfig, NodeExitsAtStartNamingTheKey)
     ASSERT_EQ(std::system(set.c_str()), 0) << set;
   }
 
-  const Outcome outcome = runNode(package, type, ns);
+  const NodeOutcome outcome = runNode(package, type, ns);
   EXPECT_NE(outcome.exit_code, 0) << outcome.output;
   EXPECT_NE(outcome.exit_code, kTimeoutExitCode) << "node did not exit at start:\n" << outcome.output;
-  EXPECT_EQ(errorLines(outcome.output), 1) << outcome.output;
+  EXPECT_EQ(errorLines(outcome.output).size(), 1u) << outcome.output;
   EXPECT_NE(outcome.output.find(bad.key), std::string::npos) << "error does not name " << bad.key << ":\n"
                                                               << outcome.output;
   // It never came up: nothing it would publish is advertised in its namespace.

@@ -117,23 +117,12 @@ protected:
   {
     std_srvs::Empty srv;
     ASSERT_TRUE(reset_.call(srv));
-    ASSERT_TRUE(waitFor(
-        [&] {
-          const auto odom = odom_.get();
-          return std::hypot(odom->pose.pose.position.x, odom->pose.pose.position.y) < kStartTolerance &&
-                 std::abs(yawOf(*odom)) < kStartTolerance && std::abs(odom->twist.twist.linear.x) < kStoppedSpeed &&
-                 std::abs(odom->twist.twist.angular.z) < kStoppedSpeed;
-        },
-        kWallTimeout))
+    ASSERT_TRUE(waitFor([&] { return diffbot_test::atOriginAtRest(*odom_.get(), kStartTolerance, kStoppedSpeed); },
+                        kWallTimeout))
         << "the robot did not come back to the origin";
-    // With a goal, the controller's rho is the goal's distance from the origin.
-    ASSERT_TRUE(waitFor(
-        [&] {
-          const auto s = state_.get();
-          return s->status == ControllerState::IDLE ||
-                 std::abs(s->rho - std::hypot(s->goal.pose.position.x, s->goal.pose.position.y)) < kStartTolerance;
-        },
-        kWallTimeout))
+    // ... and the controller has seen it there.
+    ASSERT_TRUE(waitFor([&] { return diffbot_test::controllerSeesOrigin(*state_.get(), kStartTolerance); },
+                        kWallTimeout))
         << "the controller did not see the robot at the origin";
   }
 
@@ -265,51 +254,10 @@ TEST_F(CmdVelOutput, FourPaperPointsThroughCmdVel)
 
 // ---- ~output cmd_vel with lockstep: refused at start ----------------------------------------
 
-constexpr int kNodeTimeout = 30;        ///< longest time a refusing node may take to exit [s, wall]
-constexpr int kTimeoutExitCode = 124;   ///< exit code of timeout(1) when it had to kill the node [-]
-
-struct Outcome
-{
-  int exit_code = -1;
-  std::string output;
-};
-
-/// Runs a node in a namespace, waits for it to exit (bounded by timeout(1)) and returns its output.
-Outcome runNode(const std::string& package, const std::string& type, const std::string& ns)
-{
-  const std::string command = "timeout " + std::to_string(kNodeTimeout) + " rosrun " + package + " " + type +
-                              " __ns:=" + ns + " 2>&1";
-  Outcome outcome;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr)
-  {
-    return outcome;
-  }
-  std::array<char, 512> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr)
-  {
-    outcome.output += buffer.data();
-  }
-  const int status = pclose(pipe);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return outcome;
-}
-
-/// The lines of the output that are errors (ROS_ERROR / ROS_FATAL).
-std::vector<std::string> errorLines(const std::string& output)
-{
-  std::istringstream lines(output);
-  std::string line;
-  std::vector<std::string> errors;
-  while (std::getline(lines, line))
-  {
-    if (line.find("[FATAL]") != std::string::npos || line.find("[ERROR]") != std::string::npos)
-    {
-      errors.push_back(line);
-    }
-  }
-  return errors;
-}
+using diffbot_test::errorLines;
+using diffbot_test::kTimeoutExitCode;
+using diffbot_test::NodeOutcome;
+using diffbot_test::runNode;
 
 TEST(CmdVelRefusal, LockstepWithCmdVelOutputExitsAtStart)
 {
@@ -320,7 +268,7 @@ TEST(CmdVelRefusal, LockstepWithCmdVelOutputExitsAtStart)
   ASSERT_TRUE(ros::param::get(ns + "/posture_controller/output", output));
   ASSERT_EQ(output, "cmd_vel");
 
-  const Outcome outcome = runNode("diffbot_control", "posture_controller_node", ns);
+  const NodeOutcome outcome = runNode("diffbot_control", "posture_controller_node", ns);
   EXPECT_NE(outcome.exit_code, 0) << outcome.output;
   EXPECT_NE(outcome.exit_code, kTimeoutExitCode) << "the controller did not exit at start:\n" << outcome.output;
   const std::vector<std::string> errors = errorLines(outcome.output);

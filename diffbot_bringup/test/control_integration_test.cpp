@@ -113,24 +113,12 @@ protected:
   {
     std_srvs::Empty srv;
     ASSERT_TRUE(reset_.call(srv));
-    ASSERT_TRUE(waitFor(
-        [&] {
-          const auto odom = odom_.get();
-          return std::hypot(odom->pose.pose.position.x, odom->pose.pose.position.y) < kStartTolerance &&
-                 std::abs(yawOf(odom->pose.pose.orientation)) < kStartTolerance &&
-                 std::abs(odom->twist.twist.linear.x) < kStoppedSpeed &&
-                 std::abs(odom->twist.twist.angular.z) < kStoppedSpeed;
-        },
-        kWallTimeout))
+    ASSERT_TRUE(waitFor([&] { return diffbot_test::atOriginAtRest(*odom_.get(), kStartTolerance, kStoppedSpeed); },
+                        kWallTimeout))
         << "the robot did not come back to the origin";
-    // ... and the controller has seen it there: with a goal, its rho is the goal's distance from the origin.
-    ASSERT_TRUE(waitFor(
-        [&] {
-          const auto s = state_.get();
-          return s->status == ControllerState::IDLE ||
-                 std::abs(s->rho - std::hypot(s->goal.pose.position.x, s->goal.pose.position.y)) < kStartTolerance;
-        },
-        kWallTimeout))
+    // ... and the controller has seen it there.
+    ASSERT_TRUE(waitFor([&] { return diffbot_test::controllerSeesOrigin(*state_.get(), kStartTolerance); },
+                        kWallTimeout))
         << "the controller did not see the robot at the origin";
   }
 

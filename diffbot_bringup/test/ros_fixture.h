@@ -3,14 +3,22 @@
 // Shared helpers of the diffbot rostest integration tests: waiting on a condition with a deadline
 // (never sleep-and-hope), latest-message capture, and named tolerances.
 
+#include <diffbot_msgs/ControllerState.h>
 #include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <sys/wait.h>
+#include <tf2/utils.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 namespace diffbot_test
 {
@@ -70,6 +78,83 @@ inline geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw = 0.0,
   goal.pose.orientation.z = std::sin(yaw / 2.0);
   goal.pose.orientation.w = std::cos(yaw / 2.0);
   return goal;
+}
+
+/**
+ * \brief Whether odometry shows the robot at the origin of odom, heading 0, at rest.
+ * \param odom the odometry
+ * \param position_tolerance largest distance from the origin [m] and |yaw| [rad]
+ * \param speed_tolerance largest |v| [m/s] and |omega| [rad/s]
+ */
+inline bool atOriginAtRest(const nav_msgs::Odometry& odom, double position_tolerance, double speed_tolerance)
+{
+  return std::hypot(odom.pose.pose.position.x, odom.pose.pose.position.y) < position_tolerance &&
+         std::abs(tf2::getYaw(odom.pose.pose.orientation)) < position_tolerance &&
+         std::abs(odom.twist.twist.linear.x) < speed_tolerance && std::abs(odom.twist.twist.angular.z) < speed_tolerance;
+}
+
+/**
+ * \brief Whether the controller has seen the robot at the origin: idle, or with a goal whose rho is
+ *        the goal's distance from the origin.
+ * \param state the latest controller_state
+ * \param tolerance [m]
+ */
+inline bool controllerSeesOrigin(const diffbot_msgs::ControllerState& state, double tolerance)
+{
+  return state.status == diffbot_msgs::ControllerState::IDLE ||
+         std::abs(state.rho - std::hypot(state.goal.pose.position.x, state.goal.pose.position.y)) < tolerance;
+}
+
+/// Longest time a node that must refuse its configuration may take to exit [s, wall].
+constexpr int kNodeExitTimeout = 30;
+/// Exit code of timeout(1) when it had to kill the node [-].
+constexpr int kTimeoutExitCode = 124;
+
+/// \brief What a node run by runNode() printed and how it ended.
+struct NodeOutcome
+{
+  int exit_code = -1;  ///< exit status; -1 when it did not exit normally
+  std::string output;  ///< stdout and stderr
+};
+
+/**
+ * \brief Runs a node in a namespace (rosrun, bounded by timeout(1)) and waits for it to exit.
+ * \param package, type the node \param ns its namespace
+ */
+inline NodeOutcome runNode(const std::string& package, const std::string& type, const std::string& ns)
+{
+  const std::string command = "timeout " + std::to_string(kNodeExitTimeout) + " rosrun " + package + " " + type +
+                              " __ns:=" + ns + " 2>&1";
+  NodeOutcome outcome;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr)
+  {
+    return outcome;
+  }
+  std::array<char, 512> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr)
+  {
+    outcome.output += buffer.data();
+  }
+  const int status = pclose(pipe);
+  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return outcome;
+}
+
+/// \brief The lines of a node's output that are errors (ROS_ERROR or ROS_FATAL).
+inline std::vector<std::string> errorLines(const std::string& output)
+{
+  std::istringstream lines(output);
+  std::string line;
+  std::vector<std::string> errors;
+  while (std::getline(lines, line))
+  {
+    if (line.find("[FATAL]") != std::string::npos || line.find("[ERROR]") != std::string::npos)
+    {
+      errors.push_back(line);
+    }
+  }
+  return errors;
 }
 
 /**
