@@ -90,7 +90,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
   set(DIFFBOT_CONTROLLER_YAML "${PROJECT_SOURCE_DIR}/config/posture_controller.yaml")
-  set(DIFFBOT_SHIPPED_YAML "${PROJECT_SOURCE_DIR}/../diffbot_bringup/config/diffbot.yaml")
+  set(DIFFBOT_SHIPPED_YAML "${CMAKE_SOURCE_DIR}/diffbot_bringup/config/diffbot.yaml")
   if(NOT EXISTS "${DIFFBOT_SHIPPED_YAML}")
     set(DIFFBOT_SHIPPED_YAML "${PROJECT_SOURCE_DIR}/config/turtlebot3_burger.yaml")
   endif()
@@ -104,7 +104,13 @@ if(CATKIN_ENABLE_TESTING)
 
   # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS: only where
   # diffbot_sim is in the workspace (a test dependency; the controller itself does not need it).
-  find_package(diffbot_sim QUIET)
+  # A diffbot_sim in the same workspace (${CMAKE_SOURCE_DIR} is its source space) must be found:
+  # otherwise this test would be left out without a word.
+  if(EXISTS "${CMAKE_SOURCE_DIR}/diffbot_sim/package.xml")
+    find_package(diffbot_sim REQUIRED)
+  else()
+    find_package(diffbot_sim QUIET)
+  endif()
   if(diffbot_sim_FOUND)
     set(diffbot_sim_core_libraries ${diffbot_sim_LIBRARIES})
     list(FILTER diffbot_sim_core_libraries INCLUDE REGEX "diffbot_sim_core")
