@@ -60,13 +60,16 @@ for t in "${gtests[@]}"; do
   [ -s "$out/$t.xml" ] || junit "$t.xml" "$t" failed 0 "$t wrote no result" "$ws/$t.log"
 done
 
-# The node in that workspace: its rostest (fake clock and odometry, no simulator).
+# The node in that workspace: its rostest (fake clock and odometry, no simulator); its cases are
+# counted as the test node wrote them.
 start=$SECONDS
-if "${clean_env[@]}" bash -c "source '$ws/devel/setup.bash' && rostest --text diffbot_control posture_controller_node.test" \
-  >"$ws/node.log" 2>&1 && grep -q 'RESULT: SUCCESS' "$ws/node.log"; then
-  junit node.xml posture_controller_node_rostest passed "$((SECONDS - start))" "" ""
+node_results="$ws/test_results"
+"${clean_env[@]}" ROS_TEST_RESULTS_DIR="$node_results" bash -c \
+  "source '$ws/devel/setup.bash' && rostest diffbot_control posture_controller_node.test" >"$ws/node.log" 2>&1
+node_xml="$node_results/diffbot_control/rosunit-posture_controller_node.xml"
+if [ -s "$node_xml" ] && grep -q '<testsuite[^>]* tests="[1-9]' "$node_xml"; then
+  cp "$node_xml" "$out/node.xml"
 else
   junit node.xml posture_controller_node_rostest failed "$((SECONDS - start))" \
-    "posture_controller_node.test failed in the standalone workspace: $(grep -m1 -E 'FAILED|RESULT' "$ws/node.log")" \
-    "$ws/node.log"
+    "posture_controller_node.test in the standalone workspace wrote no results (log: $ws/node.log)" "$ws/node.log"
 fi
