@@ -5,7 +5,11 @@ WS ?= $(ROOT)/build/ws
 RESULTS ?= $(ROOT)/results
 export DIFFBOT_WS := $(WS)
 
-.PHONY: demo test build bench lint clean
+.PHONY: demo test unit deps build bench clean
+
+## deps: install the missing Debian packages only (tools/debian-packages.txt), no build
+deps:
+	DIFFBOT_SKIP_BUILD=1 tools/setup.sh
 
 ## build: install missing Debian packages, build the catkin workspace in build/ws
 build:
@@ -18,6 +22,10 @@ demo: build
 ## test: build, catkin_lint, every gtest and rostest; ends with "N passed, N failed, N skipped"
 test: build
 	tools/run_tests.sh
+
+## unit: build, then the gtests alone (no ROS master); same closing line as test
+unit: build
+	tools/unit_tests.sh
 
 ## bench: Google Benchmark of the model
 bench: build

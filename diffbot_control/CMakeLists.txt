@@ -102,6 +102,14 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_posture_law PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
     DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
 
+  # The defaults in code (PostureGains, ControllerParams, the .cfg) against the YAML files.
+  catkin_add_gtest(test_defaults test/test_defaults.cpp)
+  target_link_libraries(test_defaults ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+  target_include_directories(test_defaults SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
+  target_compile_definitions(test_defaults PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
+    DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
+  add_dependencies(test_defaults ${PROJECT_NAME}_gencfg)
+
   # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS: only where
   # diffbot_sim is in the workspace (a test dependency; the controller itself does not need it).
   # A diffbot_sim in the same workspace (${CMAKE_SOURCE_DIR} is its source space) must be found:

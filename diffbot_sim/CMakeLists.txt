@@ -107,6 +107,19 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_diff_drive_model ${PROJECT_NAME}_core)
   endif()
 
+  # The defaults in code against the YAML files, where the workspace holds them.
+  set(DIFFBOT_SHIPPED_YAML "${CMAKE_SOURCE_DIR}/diffbot_bringup/config/diffbot.yaml")
+  set(DIFFBOT_CONTROLLER_YAML "${CMAKE_SOURCE_DIR}/diffbot_control/config/posture_controller.yaml")
+  if(EXISTS "${DIFFBOT_SHIPPED_YAML}" AND EXISTS "${DIFFBOT_CONTROLLER_YAML}")
+    find_package(PkgConfig REQUIRED)
+    pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
+    catkin_add_gtest(test_sim_defaults test/test_defaults.cpp test/test_main.cpp)
+    target_link_libraries(test_sim_defaults ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+    target_include_directories(test_sim_defaults SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
+    target_compile_definitions(test_sim_defaults PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
+      DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
+  endif()
+
   # Micro-benchmarks (Google Benchmark): built with the package, never run by the tests.
   # Meaningful only with an optimised library; the workspace builds Release (tools/setup.sh).
   find_package(benchmark QUIET)

@@ -27,6 +27,7 @@
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
+  <test_depend>yaml-cpp</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

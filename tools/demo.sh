@@ -31,7 +31,13 @@ if [ ! -s "$results/summary.csv" ]; then
   echo "demo: FAILED, no summary.csv (log: $results/roslaunch.log)"
   exit 1
 fi
-grep -E 'scenario|goal ' "$results/roslaunch.log" | sed 's/\x1b\[[0-9;]*m//g' | grep -v '^\s*$' || true
+# The runner's own lines. The launch ends when the runner (a required node) exits, which roslaunch
+# reports as "REQUIRED process [scenario_runner] has died!" even when it ended well: say it plainly.
+grep -E 'scenario|goal ' "$results/roslaunch.log" | sed 's/\x1b\[[0-9;]*m//g' | grep -v '^\s*$' |
+  grep -vE 'REQUIRED process|process has died|Initiating shutdown' || true
+runner_exit="$(sed 's/\x1b\[[0-9;]*m//g' "$results/roslaunch.log" |
+  grep -oE 'scenario_runner-[0-9]+\] process has died \[pid [0-9]+, exit code -?[0-9]+' | grep -oE -- '-?[0-9]+$' | tail -n 1)"
+echo "demo: the scenario runner ended with exit code ${runner_exit:-unknown}, and roslaunch with it"
 echo "demo: roslaunch wall time $(((end_ms - start_ms) / 1000)).$(((end_ms - start_ms) % 1000 / 100)) s (start-up included)"
 /usr/bin/python3 "$root/diffbot_bringup/scripts/plot_results.py" "$results" || { echo "demo: plotting failed"; exit 1; }
 /usr/bin/python3 - "$results/summary.csv" <<'PY'

@@ -3,6 +3,7 @@
 # catkin workspace out of the source tree, in build/ws (git-ignored).
 #   tools/setup.sh            install + build
 #   SKIP_INSTALL=1 tools/setup.sh   build only
+#   DIFFBOT_SKIP_BUILD=1 tools/setup.sh   install only (make deps)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # ROS 1 on Debian is Python 3 of /usr/bin; a python3 earlier on PATH (pyenv, venv) lacks rospy,
@@ -51,4 +52,4 @@ build() {
 }
 
 [ "${SKIP_INSTALL:-0}" = 1 ] || install_missing
-build "$@"
+[ "${DIFFBOT_SKIP_BUILD:-0}" = 1 ] || build "$@"

@@ -8,7 +8,7 @@
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export PATH="/usr/bin:/bin:$PATH"
-gtests=(test_planar test_posture_law)  # the ROS-free tests of the two packages
+gtests=(test_planar test_posture_law test_defaults)  # the gtests of the two packages (no master)
 if [ "${1:-}" = --list ]; then
   echo "standalone/build.xml"
   for t in "${gtests[@]}"; do echo "standalone/$t.xml"; done

@@ -198,7 +198,7 @@ def plot_paths(goals, trajectories, out_path):
     ax.set_title("Fig. 6: behaviour of the mobile robot in control to the four different points")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8, frameon=False)
     fig.tight_layout()
-    fig.savefig(out_path, dpi=DPI)
+    fig.savefig(out_path, dpi=DPI, bbox_inches="tight")  # whole axis labels, whatever their length
     plt.close(fig)
 
 
@@ -232,7 +232,7 @@ def plot_pose(goal, traj, out_path):
     fig.suptitle("Fig. 7: experiment in detail \u2013 control of the mobile robot to the point %s"
                  % goal_label(goal))
     fig.tight_layout()
-    fig.savefig(out_path, dpi=DPI)
+    fig.savefig(out_path, dpi=DPI, bbox_inches="tight")  # whole axis labels, whatever their length
     plt.close(fig)
 
 
@@ -264,8 +264,9 @@ def plot_velocities(goal, traj, out_path):
 
     fig.suptitle("Fig. 8: experiment in detail \u2013 linear and angular velocities, point %s"
                  % goal_label(goal))
+    fig.align_ylabels(axes)
     fig.tight_layout()
-    fig.savefig(out_path, dpi=DPI)
+    fig.savefig(out_path, dpi=DPI, bbox_inches="tight")  # whole axis labels, whatever their length
     plt.close(fig)
 
 

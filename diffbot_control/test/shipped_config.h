@@ -2,7 +2,7 @@
 
 // The default controller settings and robot geometry, READ from the files that define them, so
 // that a test that says "the default gains" runs what the launch files ship (K1 2, K2 6, K3 2), not
-// a copy that drifts (PostureGains' defaults are 1 / 3 / 2):
+// a copy that drifts:
 // - diffbot_control/config/posture_controller.yaml: gains, tolerances, timing
 //   (DIFFBOT_CONTROLLER_YAML_PATH from CMake; $DIFFBOT_CONTROLLER_YAML overrides it);
 // - the robot's YAML, diffbot_bringup/config/diffbot.yaml: wheel geometry and max_wheel_speed

@@ -11,8 +11,8 @@ namespace test
 /**
  * \brief The default robot of the project.
  *
- * These numbers mirror diffbot_bringup/config/diffbot.yaml (the one source of truth); keep the two in
- * sync. The tests use them so that what they check is the robot the nodes simulate.
+ * These numbers mirror diffbot_bringup/config/diffbot.yaml (the one source of truth): test_sim_defaults
+ * fails when the two differ. The tests use them so that what they check is the robot the nodes simulate.
  */
 inline ModelParams defaultParams()
 {
@@ -30,7 +30,7 @@ inline ModelParams defaultParams()
   return p;
 }
 
-/// \brief The simulator keys of diffbot_bringup/config/diffbot.yaml (mirrored, keep in sync).
+/// \brief The simulator keys of diffbot_bringup/config/diffbot.yaml (mirrored; test_sim_defaults checks it).
 inline SimSettings defaultSettings()
 {
   SimSettings s;

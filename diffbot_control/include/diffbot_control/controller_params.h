@@ -22,7 +22,8 @@ enum class OutputType
 /**
  * \brief Parameters of the posture controller; the names match the keys of
  *        diffbot_control/config/posture_controller.yaml (gains, tolerances, timing) and of the robot's
- *        own YAML (wheel geometry, velocity limits).
+ *        own YAML (wheel geometry, velocity limits). The defaults are those files' values for the
+ *        default robot (test_defaults checks that they agree); the node requires every key.
  */
 struct ControllerParams
 {

@@ -27,11 +27,12 @@ struct PostureErrors
   double yaw_error = 0.0;  ///< goal yaw minus robot yaw, psi - phi, (-pi, pi] [rad]
 };
 
-/// \brief The three gains of eq 23-24; all must be finite and > 0.
+/// \brief The three gains of eq 23-24; all must be finite and > 0. The defaults are those of
+///        config/posture_controller.yaml (test_defaults checks that they agree).
 struct PostureGains
 {
-  double k1 = 1.0;  ///< K1, gain on rho in v = K1 rho cos(alpha) [1/s]
-  double k2 = 3.0;  ///< K2, gain on alpha in omega [1/s]
+  double k1 = 2.0;  ///< K1, gain on rho in v = K1 rho cos(alpha) [1/s]
+  double k2 = 6.0;  ///< K2, gain on alpha in omega [1/s]
   double k3 = 2.0;  ///< K3, weight of delta in omega [-]
 
   /**
