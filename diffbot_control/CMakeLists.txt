@@ -114,11 +114,11 @@ if(CATKIN_ENABLE_TESTING)
   # diffbot_sim is in the workspace (a test dependency; the controller itself does not need it).
   # A diffbot_sim in the same workspace (${CMAKE_SOURCE_DIR} is its source space) must be found:
   # otherwise this test would be left out without a word.
+  set(diffbot_sim_search QUIET)
   if(EXISTS "${CMAKE_SOURCE_DIR}/diffbot_sim/package.xml")
-    find_package(diffbot_sim REQUIRED)
-  else()
-    find_package(diffbot_sim QUIET)
+    set(diffbot_sim_search REQUIRED)
   endif()
+  find_package(diffbot_sim ${diffbot_sim_search})
   if(diffbot_sim_FOUND)
     set(diffbot_sim_core_libraries ${diffbot_sim_LIBRARIES})
     list(FILTER diffbot_sim_core_libraries INCLUDE REGEX "diffbot_sim_core")
