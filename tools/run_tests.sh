@@ -57,6 +57,12 @@ mkdir -p "$results/rosdep"
   "$results/rosdep/rosdep_keys.xml"
 expect_result rosdep/rosdep_keys.xml "rosdep keys"
 
+# 1c. Every relative link and image of the Markdown files (README.md, docs/*.md, */README.md)
+#     names an existing file or folder; one case, written by the script itself.
+/usr/bin/python3 "$root/tools/check_links.py" --junit "$results/links/readme_links.xml" >"$ws/check_links.log" 2>&1
+expect_result links/readme_links.xml "docs links"
+tail -n1 "$ws/check_links.log"
+
 # The build's cached environment (catkin_generated/setup_cached.sh, which every test runs in) is
 # written when CMake configures; after the workspace's first build it lacks the devel space's
 # Python path, and Python nodes of the tests could not import diffbot_msgs. Configure once more,
