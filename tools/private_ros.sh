@@ -17,7 +17,7 @@
 #
 # DIFFBOT_USE_MASTER=1 skips all this: the script then joins the master at ROS_MASTER_URI as it is,
 # and its launch files set /use_sim_time there, publish /clock into that system and leave their
-# parameters behind (see README, "Keeping to ourselves").
+# parameters behind (see docs/SECURITY.md).
 
 private_ros() {
   if [ "${DIFFBOT_USE_MASTER:-0}" = 1 ]; then

@@ -171,7 +171,7 @@ TEST(Simulator, WatchdogZeroesTheReferencesAndTheRobotBrakesToRest)
 
   // Exactly at the timeout (age == command_timeout: 50 periods of 10 steps of 1 ms, 500 * 1e-3 is 0.5
   // exactly in binary floating point) the watchdog fires: a command is fresh while its age is
-  // below command_timeout (simulator.h, README: "no command for this long -> references zero").
+  // below command_timeout (simulator.h, diffbot_sim/README.md: "no command for this long -> references zero").
   // The references drop at the end of that period, so the period itself still ran on the command
   // and the robot is still cruising.
   advance(sim, 1);
