@@ -45,11 +45,11 @@ catkin_package(CATKIN_DEPENDS
 
 include_directories(${catkin_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
 
-# ==== section: scenario runner (owner: runner) ===================================
+# Scenario runner.
 include_directories(include)
 
 # ROS-free part of the scenario runner: scenario YAML, goal and summary CSV files, summary metrics
-# (eq 2-3 and angle wrapping from diffbot_sim_core).
+# (eq 2-3 and angle wrapping from the header-only diffbot_msgs/planar.h).
 add_library(${PROJECT_NAME}_scenario STATIC src/scenario_runner_core.cpp)
 target_link_libraries(${PROJECT_NAME}_scenario ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_scenario ${catkin_EXPORTED_TARGETS})
@@ -62,9 +62,8 @@ add_dependencies(scenario_runner ${catkin_EXPORTED_TARGETS})
 install(TARGETS scenario_runner
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
-# ==== end section: scenario runner ===============================================
 
-# ==== section: visualisation nodes (owner: visual) ===============================
+# Visualisation nodes.
 # path_publisher: odom -> nav_msgs/Path for rviz (src/path_publisher.h)
 add_executable(path_publisher src/path_publisher.cpp src/path_publisher_node.cpp)
 add_dependencies(path_publisher ${catkin_EXPORTED_TARGETS})
@@ -73,7 +72,6 @@ install(TARGETS path_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINAT
 # Fig. 6-8 from a results directory; rviz recording of a bag on a virtual display
 catkin_install_python(PROGRAMS scripts/plot_results.py scripts/fleet_goals.py scripts/diffbot_description.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/record_rviz.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# ==== end section: visualisation nodes ===========================================
 
 install(DIRECTORY config launch rviz urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
@@ -83,7 +81,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   include_directories(test)
 
-  # ==== section: simulator integration tests (owner: sim) ========================
+  # Simulator integration tests.
   add_rostest_gtest(sim_integration_test test/sim_integration.test test/sim_integration_test.cpp)
   target_link_libraries(sim_integration_test ${catkin_LIBRARIES})
   add_dependencies(sim_integration_test ${catkin_EXPORTED_TARGETS})
@@ -99,9 +97,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(multi_robot_test ${catkin_EXPORTED_TARGETS})
   add_rostest_gtest(bad_config_test test/bad_config.test test/bad_config_test.cpp)
   target_link_libraries(bad_config_test ${catkin_LIBRARIES})
-  # ==== end section: simulator integration tests =================================
 
-  # ==== section: controller integration tests (owner: control) ===================
+  # Controller integration tests.
   add_rostest_gtest(control_integration_test test/control_integration.test test/control_integration_test.cpp)
   target_link_libraries(control_integration_test ${catkin_LIBRARIES})
   add_dependencies(control_integration_test ${catkin_EXPORTED_TARGETS})
@@ -118,9 +115,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(cmd_vel_output_test test/cmd_vel_output.test test/cmd_vel_output_test.cpp)
   target_link_libraries(cmd_vel_output_test ${catkin_LIBRARIES})
   add_dependencies(cmd_vel_output_test ${catkin_EXPORTED_TARGETS})
-  # ==== end section: controller integration tests ================================
 
-  # ==== section: scenario tests (owner: runner) ==================================
+  # Scenario tests.
   # ROS-free: scenario parsing, CSV files, summary metrics; also checks config/four_points.yaml.
   catkin_add_gtest(scenario_core_test test/scenario_core_test.cpp)
   target_link_libraries(scenario_core_test ${PROJECT_NAME}_scenario)
@@ -148,9 +144,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(lockstep_stall_test ${catkin_LIBRARIES})
   add_dependencies(lockstep_stall_test scenario_runner ${catkin_EXPORTED_TARGETS})
   add_rostest(test/lockstep_stall_startup.test DEPENDENCIES lockstep_stall_test)
-  # ==== end section: scenario tests ==============================================
 
-  # ==== section: reliability tests (owner: reliability) ==========================
+  # Reliability tests.
   # The controller alone, the test as its simulator: odometry stops and returns; the controller's
   # /diagnostics turn ERROR, controller_state ODOM_TIMEOUT, wheel_cmd zero, then it recovers.
   add_rostest_gtest(reliability_odom_loss_test test/reliability_odom_loss.test test/reliability_odom_loss_test.cpp)
@@ -167,17 +162,15 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(reliability_faults_test ${catkin_LIBRARIES})
   add_dependencies(reliability_faults_test ${catkin_EXPORTED_TARGETS})
   add_rostest(test/reliability_faults_lockstep.test DEPENDENCIES reliability_faults_test)
-  # ==== end section: reliability tests ===========================================
 
-  # ==== section: fleet tests (owner: fleet) ======================================
+  # Fleet tests.
   # fleet.launch with nodelets in lockstep, and as two paced processes.
   add_rostest_gtest(fleet_test test/fleet.test test/fleet_test.cpp)
   target_link_libraries(fleet_test ${catkin_LIBRARIES})
   add_dependencies(fleet_test ${catkin_EXPORTED_TARGETS})
   add_rostest(test/fleet_process.test DEPENDENCIES fleet_test)
-  # ==== end section: fleet tests ==================================================
 
-  # ==== section: clock tests (owner: clock) ======================================
+  # Clock tests.
   # The test is the clock and a follower simulator (publish_clock false) follows it: nothing is
   # published before the first /clock and both nodes start within one period of it (with the
   # controller); the clock jumps back by 100 s and odometry and TF resume on the new timeline.
@@ -185,9 +178,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(reliability_clock_test ${catkin_LIBRARIES})
   add_dependencies(reliability_clock_test ${catkin_EXPORTED_TARGETS})
   add_rostest(test/reliability_clock_jump.test DEPENDENCIES reliability_clock_test)
-  # ==== end section: clock tests =================================================
 
-  # ==== section: description tests (owner: visual) ===============================
+  # Description tests.
   # URDF <-> config/diffbot.yaml consistency (offline gtest; DIFFBOT_URDF / DIFFBOT_YAML override)
   find_package(urdf REQUIRED)
   catkin_add_gtest(description_urdf_test test/description_urdf_test.cpp)
@@ -208,5 +200,4 @@ if(CATKIN_ENABLE_TESTING)
   # plot_results.py on a generated fixture (python unittest, JUnit XML via rosunit.unitrun)
   catkin_run_tests_target(python plot_results python-plot_results.xml
     COMMAND "${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/plot_results_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-plot_results.xml")
-  # ==== end section: description tests ===========================================
 endif()

@@ -120,10 +120,8 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   find_package(diffbot_sim ${diffbot_sim_search})
   if(diffbot_sim_FOUND)
-    set(diffbot_sim_core_libraries ${diffbot_sim_LIBRARIES})
-    list(FILTER diffbot_sim_core_libraries INCLUDE REGEX "diffbot_sim_core")
     catkin_add_gtest(test_closed_loop_model test/test_closed_loop_model.cpp)
-    target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_core_libraries}
+    target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_LIBRARIES}
       ${YAML_CPP_LIBRARIES})
     target_include_directories(test_closed_loop_model SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS} ${diffbot_sim_INCLUDE_DIRS})
     target_compile_definitions(test_closed_loop_model PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"

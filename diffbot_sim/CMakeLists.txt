@@ -26,7 +26,7 @@ find_package(Eigen3 REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_params
+  LIBRARIES ${PROJECT_NAME}_core  # the ROS-free model library alone; the node's libraries are its own
   CATKIN_DEPENDS
     diagnostic_updater
     diffbot_msgs

@@ -1,8 +1,8 @@
-#include "diffbot_bringup/scenario_runner.h"
+#include "scenario_runner.h"
 
 #include <diffbot_msgs/SetPose.h>
 #include <diffbot_sim/diagnostic_names.h>
-#include <diffbot_sim/param_reader.h>
+#include <diffbot_msgs/param_reader.h>
 #include <ros/callback_queue.h>
 #include <tf2/utils.h>
 
@@ -80,7 +80,7 @@ ScenarioRunner::ScenarioRunner(const ros::NodeHandle& nh, const ros::NodeHandle&
 
 bool ScenarioRunner::readParameters()
 {
-  diffbot_sim::ParamReader priv(private_nh_);
+  diffbot_msgs::ParamReader priv(private_nh_);
   priv.readString("scenario", scenario_path_, "");
   priv.readString("results_dir", results_dir_, "results");
   if (priv.ok() && scenario_path_.empty())
@@ -98,7 +98,7 @@ bool ScenarioRunner::readParameters()
     return false;
   }
 
-  diffbot_sim::ParamReader shared(nh_);
+  diffbot_msgs::ParamReader shared(nh_);
   shared.readDouble("wheel_radius", wheel_radius_);
   shared.readDouble("wheel_separation", wheel_separation_);
   shared.readDouble("realtime_factor", realtime_factor_, 1.0);
@@ -224,7 +224,7 @@ bool ScenarioRunner::atStartAtRest(const nav_msgs::Odometry& odom) const
   const double yaw = tf2::getYaw(odom.pose.pose.orientation);
   return std::hypot(odom.pose.pose.position.x - start.x, odom.pose.pose.position.y - start.y) <=
              kStartPositionTolerance &&
-         std::abs(diffbot_sim::wrapAngle(yaw - start.yaw)) <= kStartYawTolerance &&
+         std::abs(diffbot_msgs::planar::wrapAngle(yaw - start.yaw)) <= kStartYawTolerance &&
          std::abs(odom.twist.twist.linear.x) <= kRestVelocityTolerance &&
          std::abs(odom.twist.twist.angular.z) <= kRestVelocityTolerance;
 }
@@ -301,7 +301,7 @@ bool ScenarioRunner::controllerSeesStart(const diffbot_msgs::ControllerState& st
   const double goal_yaw = tf2::getYaw(goal.orientation);
   return std::abs(state.rho - std::hypot(goal.position.x - start.x, goal.position.y - start.y)) <=
              kControllerStartTolerance &&
-         std::abs(diffbot_sim::wrapAngle(state.yaw_error - diffbot_sim::wrapAngle(goal_yaw - start.yaw))) <=
+         std::abs(diffbot_msgs::planar::wrapAngle(state.yaw_error - diffbot_msgs::planar::wrapAngle(goal_yaw - start.yaw))) <=
              kControllerStartTolerance;
 }
 
@@ -635,7 +635,7 @@ void ScenarioRunner::flushRows(bool closing)
     sample.t = (odom.header.stamp - recording_.start).toSec();
     sample.x = odom.pose.pose.position.x;
     sample.y = odom.pose.pose.position.y;
-    sample.phi = diffbot_sim::wrapAngle(tf2::getYaw(odom.pose.pose.orientation));  // (-pi, pi]
+    sample.phi = diffbot_msgs::planar::wrapAngle(tf2::getYaw(odom.pose.pose.orientation));  // (-pi, pi]
     sample.v = odom.twist.twist.linear.x;
     sample.omega = odom.twist.twist.angular.z;
     if (const MeasuredWheels* command = at_or_before(recording_.commands, t_ns))

@@ -2,7 +2,7 @@
 
 #include "diffbot_bringup/scenario.h"
 
-#include <diffbot_sim/model_params.h>
+#include <diffbot_msgs/planar.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -225,8 +225,8 @@ size_t fillWheelSpeeds(std::vector<Sample>& samples, const std::vector<int64_t>&
     }
     else
     {
-      const diffbot_sim::WheelSpeeds wheels =
-          diffbot_sim::wheelSpeedsFromBody({sample.v, sample.omega}, wheel_radius, wheel_separation);
+      const diffbot_msgs::planar::WheelSpeeds wheels =
+          diffbot_msgs::planar::wheelSpeedsFromBody({sample.v, sample.omega}, wheel_radius, wheel_separation);
       sample.wheel_right = wheels.right;
       sample.wheel_left = wheels.left;
     }
@@ -275,7 +275,7 @@ GoalSummary summarize(const ScenarioGoal& goal, const std::vector<Sample>& sampl
   {
     const Sample& last = samples.back();
     summary.position_error = std::hypot(goal.pose.x - last.x, goal.pose.y - last.y);
-    summary.yaw_error = diffbot_sim::wrapAngle(goal.pose.yaw - last.phi);
+    summary.yaw_error = diffbot_msgs::planar::wrapAngle(goal.pose.yaw - last.phi);
   }
   summary.path_length = pathLength(samples);
   summary.min_v = minLinearVelocity(samples);

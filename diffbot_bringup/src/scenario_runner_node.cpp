@@ -3,7 +3,7 @@
 
 #include <ros/ros.h>
 
-#include "diffbot_bringup/scenario_runner.h"
+#include "scenario_runner.h"
 
 int main(int argc, char** argv)
 {

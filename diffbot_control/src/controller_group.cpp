@@ -1,4 +1,4 @@
-#include "diffbot_control/controller_group.h"
+#include "controller_group.h"
 
 #include <diffbot_msgs/param_reader.h>
 

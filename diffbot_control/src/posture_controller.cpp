@@ -1,4 +1,4 @@
-#include "diffbot_control/posture_controller.h"
+#include "posture_controller.h"
 
 #include <diffbot_msgs/WheelVelocities.h>
 #include <diffbot_msgs/param_reader.h>

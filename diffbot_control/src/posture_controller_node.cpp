@@ -7,7 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "diffbot_control/controller_group.h"
+#include "controller_group.h"
 
 int main(int argc, char** argv)
 {

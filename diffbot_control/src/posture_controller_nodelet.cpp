@@ -8,7 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "diffbot_control/controller_group.h"
+#include "controller_group.h"
 
 namespace diffbot_control
 {

@@ -1,6 +1,6 @@
 #include <ros/ros.h>
 
-#include "diffbot_sim/sim_node.h"
+#include "sim_node.h"
 
 int main(int argc, char** argv)
 {

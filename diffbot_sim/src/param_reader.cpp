@@ -1,4 +1,4 @@
-#include "diffbot_sim/param_reader.h"
+#include "param_reader.h"
 
 namespace diffbot_sim
 {

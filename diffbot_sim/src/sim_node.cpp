@@ -1,4 +1,4 @@
-#include "diffbot_sim/sim_node.h"
+#include "sim_node.h"
 
 #include <rosgraph_msgs/Clock.h>
 #include <tf2_msgs/TFMessage.h>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "diffbot_sim/param_reader.h"
+#include "param_reader.h"
 
 namespace diffbot_sim
 {

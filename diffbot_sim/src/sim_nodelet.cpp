@@ -8,7 +8,7 @@
 #include <memory>
 #include <thread>
 
-#include "diffbot_sim/sim_node.h"
+#include "sim_node.h"
 
 namespace diffbot_sim
 {

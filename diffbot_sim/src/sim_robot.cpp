@@ -1,4 +1,4 @@
-#include "diffbot_sim/sim_robot.h"
+#include "sim_robot.h"
 
 #include "diffbot_sim/diagnostic_names.h"
 

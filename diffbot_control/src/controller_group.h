@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "diffbot_control/posture_controller.h"
+#include "posture_controller.h"
 
 namespace diffbot_control
 {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "diffbot_sim/sim_robot.h"
+#include "sim_robot.h"
 
 namespace diffbot_sim
 {
