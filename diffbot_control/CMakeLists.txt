@@ -91,8 +91,10 @@ if(CATKIN_ENABLE_TESTING)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
   set(DIFFBOT_CONTROLLER_YAML "${PROJECT_SOURCE_DIR}/config/posture_controller.yaml")
   set(DIFFBOT_SHIPPED_YAML "${CMAKE_SOURCE_DIR}/diffbot_bringup/config/diffbot.yaml")
+  set(DIFFBOT_DEFAULT_ROBOT_PRESENT 1)
   if(NOT EXISTS "${DIFFBOT_SHIPPED_YAML}")
     set(DIFFBOT_SHIPPED_YAML "${PROJECT_SOURCE_DIR}/config/turtlebot3_burger.yaml")
+    set(DIFFBOT_DEFAULT_ROBOT_PRESENT 0)
   endif()
 
   # Unit tests of the law (no ROS master).
@@ -107,7 +109,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_defaults ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
   target_include_directories(test_defaults SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
   target_compile_definitions(test_defaults PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
-    DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
+    DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}"
+    DIFFBOT_DEFAULT_ROBOT_PRESENT=${DIFFBOT_DEFAULT_ROBOT_PRESENT})
   add_dependencies(test_defaults ${PROJECT_NAME}_gencfg)
 
   # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS: only where

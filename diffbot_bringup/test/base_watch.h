@@ -12,6 +12,9 @@
 #include <diffbot_msgs/GoToPoseActionResult.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <ros/ros.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <rosgraph_msgs/Log.h>
 
 #include <cmath>
@@ -251,8 +254,9 @@ inline geometry_msgs::PoseWithCovarianceStamped poseEstimate(double x, double y,
   msg.header.frame_id = frame;
   msg.pose.pose.position.x = x;
   msg.pose.pose.position.y = y;
-  msg.pose.pose.orientation.z = std::sin(yaw / 2.0);
-  msg.pose.pose.orientation.w = std::cos(yaw / 2.0);
+  tf2::Quaternion rotation;
+  rotation.setRPY(0.0, 0.0, yaw);
+  msg.pose.pose.orientation = tf2::toMsg(rotation);
   return msg;
 }
 

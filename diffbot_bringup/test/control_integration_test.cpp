@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <std_srvs/Empty.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 
@@ -49,7 +52,7 @@ const Point kPaperPoints[] = { { "A", -0.1, 0.1 }, { "B", 0.1, 0.1 }, { "C", 0.1
 
 double yawOf(const geometry_msgs::Quaternion& q)
 {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  return tf2::getYaw(q);
 }
 
 double wrap(double angle)

@@ -7,6 +7,8 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <sys/wait.h>
 #include <tf2/utils.h>
 
@@ -75,8 +77,9 @@ inline geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw = 0.0,
   goal.header.frame_id = frame;
   goal.pose.position.x = x;
   goal.pose.position.y = y;
-  goal.pose.orientation.z = std::sin(yaw / 2.0);
-  goal.pose.orientation.w = std::cos(yaw / 2.0);
+  tf2::Quaternion rotation;
+  rotation.setRPY(0.0, 0.0, yaw);
+  goal.pose.orientation = tf2::toMsg(rotation);
   return goal;
 }
 

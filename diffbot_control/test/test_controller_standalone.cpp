@@ -14,6 +14,9 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <algorithm>
 #include <array>
@@ -90,8 +93,9 @@ geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw)
   goal.header.frame_id = "odom";
   goal.pose.position.x = x;
   goal.pose.position.y = y;
-  goal.pose.orientation.z = std::sin(yaw / 2.0);
-  goal.pose.orientation.w = std::cos(yaw / 2.0);
+  tf2::Quaternion rotation;
+  rotation.setRPY(0.0, 0.0, yaw);
+  goal.pose.orientation = tf2::toMsg(rotation);
   return goal;
 }
 

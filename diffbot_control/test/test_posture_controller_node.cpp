@@ -13,6 +13,9 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <rosgraph_msgs/Log.h>
+#include <tf2/LinearMath/Quaternion.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
@@ -61,7 +64,7 @@ constexpr char kNodeName[] = "/bot/posture_controller";
 
 double yawOf(const geometry_msgs::Quaternion& q)
 {
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  return tf2::getYaw(q);
 }
 
 geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw, const std::string& frame = "odom")
@@ -70,8 +73,9 @@ geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw, const std::s
   goal.header.frame_id = frame;
   goal.pose.position.x = x;
   goal.pose.position.y = y;
-  goal.pose.orientation.z = std::sin(yaw / 2.0);
-  goal.pose.orientation.w = std::cos(yaw / 2.0);
+  tf2::Quaternion rotation;
+  rotation.setRPY(0.0, 0.0, yaw);
+  goal.pose.orientation = tf2::toMsg(rotation);
   return goal;
 }
 
