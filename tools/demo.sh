@@ -35,8 +35,14 @@ fi
 # reports as "REQUIRED process [scenario_runner] has died!" even when it ended well: say it plainly.
 grep -E 'scenario|goal ' "$results/roslaunch.log" | sed 's/\x1b\[[0-9;]*m//g' | grep -v '^\s*$' |
   grep -vE 'REQUIRED process|process has died|Initiating shutdown' || true
-runner_exit="$(sed 's/\x1b\[[0-9;]*m//g' "$results/roslaunch.log" |
-  grep -oE 'scenario_runner-[0-9]+\] process has died \[pid [0-9]+, exit code -?[0-9]+' | grep -oE -- '-?[0-9]+$' | tail -n 1)"
+# roslaunch writes "process has finished cleanly" after it for exit code 0, "process has died
+# [pid P, exit code N, ...]" otherwise.
+runner_end="$(sed 's/\x1b\[[0-9;]*m//g' "$results/roslaunch.log" | grep -A1 'REQUIRED process \[scenario_runner' | tail -n 1)"
+case "$runner_end" in
+  *"finished cleanly"*) runner_exit=0 ;;
+  *"exit code"*) runner_exit="$(echo "$runner_end" | grep -oE 'exit code -?[0-9]+' | grep -oE -- '-?[0-9]+$')" ;;
+  *) runner_exit="" ;;
+esac
 echo "demo: the scenario runner ended with exit code ${runner_exit:-unknown}, and roslaunch with it"
 echo "demo: roslaunch wall time $(((end_ms - start_ms) / 1000)).$(((end_ms - start_ms) % 1000 / 100)) s (start-up included)"
 /usr/bin/python3 "$root/diffbot_bringup/scripts/plot_results.py" "$results" || { echo "demo: plotting failed"; exit 1; }
