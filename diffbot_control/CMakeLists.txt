@@ -48,9 +48,11 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-# ROS-free posture law (eq 17-24), velocity limits and parameter checks. From diffbot_msgs it uses
+# ROS-free posture law (eq 17-24), velocity limits, parameter checks and the controller core (goal
+# lifecycle, status of each tick, tick grid). From diffbot_msgs it uses
 # only the header-only, ROS-free diffbot_msgs/planar.h (poses, eq 2-4, angle wrapping, pose checks).
 add_library(${PROJECT_NAME}_core
+  src/controller_core.cpp
   src/controller_params.cpp
   src/posture_law.cpp
 )
@@ -59,9 +61,11 @@ add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 # The ROS node: topics, action, tf2, dynamic_reconfigure around the law.
 # It is a library (with the nodelet) that the node executable links.
 add_library(${PROJECT_NAME}_nodelet
+  src/action_goal.cpp
   src/controller_group.cpp
   src/posture_controller.cpp
   src/posture_controller_nodelet.cpp
+  src/read_controller_params.cpp
 )
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
@@ -103,6 +107,10 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_posture_law SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
   target_compile_definitions(test_posture_law PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
     DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
+
+  # The controller core: goal lifecycle, status of each tick, stale odometry, lockstep grid (no ROS).
+  catkin_add_gtest(test_controller_core test/test_controller_core.cpp)
+  target_link_libraries(test_controller_core ${PROJECT_NAME}_core)
 
   # The defaults in code (PostureGains, ControllerParams, the .cfg) against the YAML files.
   catkin_add_gtest(test_defaults test/test_defaults.cpp)

@@ -34,7 +34,7 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
     ROS_INFO("posture controllers for %zu robots, %s to %s", fleet.size(), nh.resolveName(fleet.front()).c_str(),
              nh.resolveName(fleet.back()).c_str());
   }
-  period_ns_ = params.controlPeriodNs();
+  grid_.period_ns = params.controlPeriodNs();
   timer_ = ros::NodeHandle(nh).createTimer(ros::Duration(1.0 / params.control_rate), &ControllerGroup::timerCallback,
                                            this, true /* oneshot */, false /* autostart */);
   scheduleNextTick(ros::Time::now());
@@ -43,7 +43,7 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
 void ControllerGroup::scheduleNextTick(const ros::Time& clock)
 {
   const int64_t now_ns = static_cast<int64_t>(clock.toNSec());
-  const int64_t next_ns = (now_ns / period_ns_ + 1) * period_ns_;
+  const int64_t next_ns = grid_.next(now_ns);
   ros::Duration delay;
   delay.fromNSec(next_ns - now_ns);
   timer_.stop();
@@ -58,7 +58,7 @@ void ControllerGroup::timerCallback(const ros::TimerEvent& /*event*/)
   // then stamped with the control period they belong to, one period apart.
   const ros::Time clock = ros::Time::now();
   ros::Time tick;
-  tick.fromNSec(clock.toNSec() / static_cast<uint64_t>(period_ns_) * static_cast<uint64_t>(period_ns_));
+  tick.fromNSec(static_cast<uint64_t>(grid_.floor(static_cast<int64_t>(clock.toNSec()))));
   // Before anything is published: a lockstep simulator waits for this tick's wheel_cmd, so the clock
   // cannot pass the next tick before the timer is armed for it. The delay is measured from the
   // clock itself (the timer counts from it), else a late firing would carry over to the next.

@@ -44,7 +44,7 @@ private:
   /// Re-arms the one-shot timer for the next multiple of the control period after `clock`.
   void scheduleNextTick(const ros::Time& clock);
 
-  int64_t period_ns_ = 0;  ///< 1 / control_rate [ns]
+  TickGrid grid_;  ///< the ticks k / control_rate
   ros::Timer timer_;
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

@@ -1,7 +1,6 @@
 #include "posture_controller.h"
 
 #include <diffbot_msgs/WheelVelocities.h>
-#include <diffbot_msgs/param_reader.h>
 #include <geometry_msgs/Twist.h>
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2/exceptions.h>
@@ -68,6 +67,80 @@ geometry_msgs::Quaternion yawToMsg(double yaw)
   return tf2::toMsg(q);
 }
 
+/// A ROS time in nanoseconds [ns].
+int64_t toNs(const ros::Time& time)
+{
+  return static_cast<int64_t>(time.toNSec());
+}
+
+/// A time in nanoseconds as ROS time.
+ros::Time fromNs(int64_t ns)
+{
+  ros::Time time;
+  time.fromNSec(static_cast<uint64_t>(ns));
+  return time;
+}
+
+/// controller_state's status constant for a ControlStatus.
+uint8_t stateStatus(ControlStatus status)
+{
+  switch (status)
+  {
+    case ControlStatus::kIdle:
+      return diffbot_msgs::ControllerState::IDLE;
+    case ControlStatus::kActive:
+      return diffbot_msgs::ControllerState::ACTIVE;
+    case ControlStatus::kReached:
+      return diffbot_msgs::ControllerState::REACHED;
+    case ControlStatus::kOdomTimeout:
+      break;
+  }
+  return diffbot_msgs::ControllerState::ODOM_TIMEOUT;
+}
+
+/// The status's name in the diagnostics.
+const char* statusName(ControlStatus status)
+{
+  switch (status)
+  {
+    case ControlStatus::kIdle:
+      return "IDLE";
+    case ControlStatus::kActive:
+      return "ACTIVE";
+    case ControlStatus::kReached:
+      return "REACHED";
+    case ControlStatus::kOdomTimeout:
+      break;
+  }
+  return "ODOM_TIMEOUT";
+}
+
+void logLines(const std::vector<LogLine>& lines)
+{
+  for (const LogLine& line : lines)
+  {
+    if (line.level == LogLevel::kWarn)
+    {
+      ROS_WARN("%s", line.text.c_str());
+    }
+    else
+    {
+      ROS_INFO("%s", line.text.c_str());
+    }
+  }
+}
+
+/// The run-time tunable values (gains, tolerances, max_wheel_speed) into dynamic_reconfigure's config.
+void copyTunables(const ControllerParams& params, PostureControllerConfig& config)
+{
+  config.K1 = params.gains.k1;
+  config.K2 = params.gains.k2;
+  config.K3 = params.gains.k3;
+  config.xy_tolerance = params.xy_tolerance;
+  config.yaw_tolerance = params.yaw_tolerance;
+  config.max_wheel_speed = params.limits.max_wheel_speed;
+}
+
 std::string describePose(const Pose2D& pose)
 {
   std::ostringstream text;
@@ -77,92 +150,44 @@ std::string describePose(const Pose2D& pose)
 
 }  // namespace
 
-ControllerParams readControllerParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
-{
-  diffbot_msgs::ParamReader reader(nh);
-  ControllerParams params;
-  reader.readDouble("K1", params.gains.k1);
-  reader.readDouble("K2", params.gains.k2);
-  reader.readDouble("K3", params.gains.k3);
-  reader.readDouble("control_rate", params.control_rate);
-  reader.readDouble("xy_tolerance", params.xy_tolerance);
-  reader.readDouble("yaw_tolerance", params.yaw_tolerance);
-  reader.readDouble("stopping_time", params.stopping_time);
-  reader.readDouble("max_wheel_speed", params.limits.max_wheel_speed);
-  reader.readDouble("max_linear_velocity", params.limits.max_linear_velocity, kNoLimit);
-  reader.readDouble("max_angular_velocity", params.limits.max_angular_velocity, kNoLimit);
-  reader.readDouble("odom_timeout", params.odom_timeout);
-  reader.readDouble("wheel_radius", params.wheel_radius);
-  reader.readDouble("wheel_separation", params.wheel_separation);
-  reader.readBool("lockstep", params.lockstep, false);
-
-  diffbot_msgs::ParamReader private_reader(private_nh);
-  std::string output;
-  if (private_reader.readString("output", output, outputTypeName(OutputType::kWheelCmd)) &&
-      !parseOutputType(output, params.output))
-  {
-    private_reader.fail("parameter '" + private_reader.resolveName("output") + "' = '" + output +
-                        "' is invalid: it must be 'wheel_cmd' or 'cmd_vel'");
-  }
-  private_reader.readBool("serve_move_base", params.serve_move_base, true);
-  reader.fail(private_reader.error());
-  if (reader.ok())
-  {
-    const std::string ns = nh.getNamespace();
-    reader.fail(params.validate(ns == "/" ? ns : ns + "/"));
-  }
-  if (!reader.ok())
-  {
-    throw std::invalid_argument(reader.error());
-  }
-  return params;
-}
-
 PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh,
                                      const ControllerParams& params, std::shared_ptr<tf2_ros::Buffer> tf_buffer)
   : nh_(nh)
   , private_nh_(private_nh)
-  , params_(params)
-  , law_(params_.gains)
+  , core_(params, nh_.resolveName("odom"))
   , tf_buffer_(std::move(tf_buffer))
   , goal_ids_(private_nh.getNamespace())
   , action_server_(
         withStatusListTimeout(nh_, "go_to_pose"), "go_to_pose",
-        [this](GoalHandle handle) { actionGoalCallback(handle); },
-        [this](GoalHandle handle) { actionCancelCallback(handle); }, false)
+        [this](GoToPoseServer::GoalHandle handle) { submit(ActionGoal(handle)); },
+        [this](GoToPoseServer::GoalHandle handle) { cancelGoal(handle); }, false)
   , reconfigure_server_(reconfigure_mutex_, private_nh_)
   , diagnostics_(nh_, private_nh_)
 {
   // Every member a callback touches is set before the first subscription: in a nodelet the
   // manager's threads may run callbacks while this constructor is still going.
-  control_period_ns_ = params_.controlPeriodNs();
   // Latched in lockstep: a simulator whose connection comes up after this tick's command was sent
   // (it waits at that tick) still gets it; its stamp tells a stale one apart.
-  if (params_.output == OutputType::kCmdVel)
+  if (params.output == OutputType::kCmdVel)
   {
     command_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", kOutputQueueSize);
   }
   else
   {
-    command_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize, params_.lockstep);
+    command_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize, params.lockstep);
   }
   state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize);
   action_goal_pub_ = nh_.advertise<diffbot_msgs::GoToPoseActionGoal>("go_to_pose/goal", kQueueSize);
 
   // dynamic_reconfigure starts from the YAML values, not from the .cfg defaults.
   PostureControllerConfig config;
-  config.K1 = params_.gains.k1;
-  config.K2 = params_.gains.k2;
-  config.K3 = params_.gains.k3;
-  config.xy_tolerance = params_.xy_tolerance;
-  config.yaw_tolerance = params_.yaw_tolerance;
-  config.max_wheel_speed = params_.limits.max_wheel_speed;
+  copyTunables(params, config);
   reconfigure_server_.updateConfig(config);
   reconfigure_server_.setCallback(
       [this](PostureControllerConfig& changed, uint32_t level) { reconfigureCallback(changed, level); });
 
   diagnostics_.setHardwareID(kDiagnosticsHardwareId);
-  expected_command_rate_ = params_.control_rate;
+  expected_command_rate_ = params.control_rate;
   command_frequency_ = std::make_unique<diagnostic_updater::FrequencyStatus>(diagnostic_updater::FrequencyStatusParam(
       &expected_command_rate_, &expected_command_rate_, kCommandRateTolerance, kCommandRateWindow));
   diagnostics_.add(kCommandDiagnosticName, this, &PostureController::commandDiagnostics);
@@ -175,66 +200,54 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::topicGoalCallback, this);
   simple_goal_sub_ = nh_.subscribe(kSimpleGoalTopic, kQueueSize, &PostureController::topicGoalCallback, this);
   action_server_.start();
-  if (params_.serve_move_base)
+  if (params.serve_move_base)
   {
     move_base_server_ = std::make_unique<MoveBaseServer>(
         withStatusListTimeout(nh_, kMoveBaseAction), kMoveBaseAction,
-        [this](MoveBaseHandle handle) { moveBaseGoalCallback(handle); },
-        [this](MoveBaseHandle handle) { moveBaseCancelCallback(handle); }, false);
+        [this](MoveBaseServer::GoalHandle handle) { submit(ActionGoal(handle)); },
+        [this](MoveBaseServer::GoalHandle handle) { cancelGoal(handle); }, false);
     move_base_server_->start();
   }
   ROS_INFO("posture controller ready: K1 %g, K2 %g, K3 %g, %g Hz, tolerances %g m / %g rad, max wheel speed %g "
            "rad/s, max |v| %g m/s, max |omega| %g rad/s; commands on %s%s; goals on %s, %s, %s%s",
-           params_.gains.k1, params_.gains.k2, params_.gains.k3, params_.control_rate, params_.xy_tolerance,
-           params_.yaw_tolerance, params_.limits.max_wheel_speed, params_.limits.max_linear_velocity,
-           params_.limits.max_angular_velocity, command_pub_.getTopic().c_str(),
-           params_.lockstep ? " (lockstep: every tick)" : " (while a goal is driven)", goal_sub_.getTopic().c_str(),
+           params.gains.k1, params.gains.k2, params.gains.k3, params.control_rate, params.xy_tolerance,
+           params.yaw_tolerance, params.limits.max_wheel_speed, params.limits.max_linear_velocity,
+           params.limits.max_angular_velocity, command_pub_.getTopic().c_str(),
+           params.lockstep ? " (lockstep: every tick)" : " (while a goal is driven)", goal_sub_.getTopic().c_str(),
            simple_goal_sub_.getTopic().c_str(), nh_.resolveName("go_to_pose").c_str(),
-           params_.serve_move_base ? (" and " + nh_.resolveName(kMoveBaseAction)).c_str() : "");
+           params.serve_move_base ? (" and " + nh_.resolveName(kMoveBaseAction)).c_str() : "");
 }
 
 void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
 {
-  const geometry_msgs::Pose& pose = msg->pose.pose;
-  const PoseCheck check = checkPlanarPose(toPoseInput(pose), "odom pose.pose");
+  const PoseCheck check = checkPlanarPose(toPoseInput(msg->pose.pose), "odom pose.pose");
   if (!check.valid)
   {
     ROS_WARN_THROTTLE(kWarnThrottlePeriod, "ignoring odometry: %s", check.error.c_str());
     return;
   }
-  robot_ = check.pose;
-  const double v = msg->twist.twist.linear.x;
-  const double omega = msg->twist.twist.angular.z;
-  robot_velocity_.v = std::isfinite(v) ? v : 0.0;
-  robot_velocity_.omega = std::isfinite(omega) ? omega : 0.0;
-  const ros::Time now = ros::Time::now();
-  // Odometry ages from its arrival on this node's clock, but never from before its own stamp:
-  // where /clock lags behind /odom (a /clock message held up in a TCP retransmission while the
-  // odometry flows on), a lockstep tick, computed at the odometry's stamp, would otherwise find
-  // odometry that has just arrived older than odom_timeout and command zero.
-  last_odom_time_ = now.isZero() ? msg->header.stamp : std::max(now, msg->header.stamp);
   if (!msg->header.frame_id.empty())
   {
     odom_frame_ = stripSlash(msg->header.frame_id);
   }
-  if (have_odom_ && msg->header.stamp + ros::Duration(1.0 / params_.control_rate) < odom_stamp_)
+  OdometrySample sample;
+  sample.stamp_ns = toNs(msg->header.stamp);
+  sample.received_ns = toNs(ros::Time::now());
+  sample.pose = check.pose;
+  sample.velocity = { msg->twist.twist.linear.x, msg->twist.twist.angular.z };
+  const OdometryUpdate update = core_.addOdometry(sample);
+  logLines(update.log);
+  if (update.time_jumped_back)
   {
-    // Time jumped back (a simulator reset of its clock, a bag that loops): forget the old
-    // timeline, so no tick waits for a time that is now far ahead and no stale TF is used.
-    ROS_WARN("time jumped back from %.3f s to %.3f s: restarting the control ticks", odom_stamp_.toSec(),
-             msg->header.stamp.toSec());
-    last_tick_ = ros::Time();
-    tf_buffer_->clear();
+    tf_buffer_->clear();  // transforms of the old timeline would be used at the new one's stamps
   }
-  odom_stamp_ = msg->header.stamp;
-  have_odom_ = true;
-  if (params_.lockstep && isControlTick(odom_stamp_) && odom_stamp_ > last_tick_)
+  if (update.tick_due)
   {
-    // Lockstep: the odometry stamped at a tick drives that tick, whatever the order in which it
-    // and /clock arrive. The one place a callback computes: the simulator waits for this command.
-    controlStep(odom_stamp_);
+    // Lockstep: the one place a callback computes, as the simulator waits for this command.
+    controlStep(msg->header.stamp);
   }
 }
+
 void PostureController::topicGoalCallback(const ros::MessageEvent<const geometry_msgs::PoseStamped>& event)
 {
   // Stored; the next tick forwards the newest (forwardTopicGoal): a burst of topic goals becomes
@@ -259,89 +272,62 @@ void PostureController::forwardTopicGoal(const ros::Time& now)
   action_goal_pub_.publish(action_goal);
 }
 
-void PostureController::actionGoalCallback(GoalHandle handle)
+template <typename Handle>
+void PostureController::cancelGoal(const Handle& handle)
 {
-  Goal goal;
-  goal.requested = handle.getGoal()->target_pose;
-  goal.source = "go_to_pose goal '" + handle.getGoalID().id + "'";
-  goal.field_prefix = "target_pose.pose";
-  goal.handle = handle;
-  submit(std::move(goal));
-}
-
-void PostureController::moveBaseGoalCallback(MoveBaseHandle handle)
-{
-  Goal goal;
-  goal.requested = handle.getGoal()->target_pose;
-  goal.source = std::string(kMoveBaseAction) + " goal '" + handle.getGoalID().id + "'";
-  goal.field_prefix = "target_pose.pose";
-  goal.move_base_handle = handle;
-  submit(std::move(goal));
-}
-
-void PostureController::actionCancelCallback(GoalHandle handle)
-{
-  cancelGoal([&handle](const Goal& goal) { return goal.handle && *goal.handle == handle; });
-}
-
-void PostureController::moveBaseCancelCallback(MoveBaseHandle handle)
-{
-  cancelGoal([&handle](const Goal& goal) { return goal.move_base_handle && *goal.move_base_handle == handle; });
-}
-
-template <typename Matches>
-void PostureController::cancelGoal(Matches matches)
-{
-  if (active_ && matches(*active_))
+  if (active_ && active_->goal.is(handle))
   {
-    if (!active_->reached)
+    const std::optional<GoalEnd> end = core_.cancel(active_->id, toNs(ros::Time::now()));
+    if (end)
     {
-      ROS_INFO("%s canceled: stopping", active_->source.c_str());
-      finish(*active_, Outcome::kCanceled, "canceled by the client");
+      ROS_INFO("%s canceled: stopping", active_->goal.source().c_str());
+      active_->goal.end(*end);
     }
-    active_.reset();  // IDLE: one zero command at the next tick
+    active_.reset();
     return;
   }
-  if (pending_ && matches(*pending_))
+  if (pending_ && pending_->goal.is(handle))
   {
-    ROS_INFO("%s canceled while waiting for its transform", pending_->source.c_str());
-    finish(*pending_, Outcome::kCanceled, "canceled by the client");
+    ROS_INFO("%s canceled while waiting for its transform", pending_->goal.source().c_str());
+    pending_->goal.end({ 0, GoalOutcome::kCanceled, "canceled by the client" });
     pending_.reset();
   }
 }
 
-void PostureController::submit(Goal goal)
+void PostureController::submit(ActionGoal goal)
 {
-  const PoseCheck check = checkPlanarPose(toPoseInput(goal.requested.pose), goal.field_prefix);
+  const std::string field = "target_pose.pose";
+  geometry_msgs::PoseStamped requested = goal.targetPose();
+  const PoseCheck check = checkPlanarPose(toPoseInput(requested.pose), field);
   if (!check.valid)
   {
-    refuse(goal, check.error);
+    ROS_WARN("refused %s: %s", goal.source().c_str(), check.error.c_str());
+    goal.refuse(check.error);
     return;
   }
   if (!check.warning.empty())
   {
-    ROS_WARN("%s: %s", goal.source.c_str(), check.warning.c_str());
+    ROS_WARN("%s: %s", goal.source().c_str(), check.warning.c_str());
   }
-  std::string frame = stripSlash(goal.requested.header.frame_id);
+  std::string frame = stripSlash(requested.header.frame_id);
   if (frame.empty())
   {
-    ROS_INFO("%s has an empty header.frame_id: taken as '%s'", goal.source.c_str(), odomFrame().c_str());
-    frame = odomFrame();
+    ROS_INFO("%s has an empty header.frame_id: taken as '%s'", goal.source().c_str(), odom_frame_.c_str());
+    frame = odom_frame_;
   }
-  goal.requested.header.frame_id = frame;
-  if (frame == odomFrame())
+  if (frame == odom_frame_)
   {
     activate(std::move(goal), check.pose);
     return;
   }
   if (pending_)
   {
-    ROS_INFO("%s superseded by %s before its frame could be resolved", pending_->source.c_str(),
-             goal.source.c_str());
-    finish(*pending_, Outcome::kCanceled, "superseded by a newer goal before its frame could be resolved");
+    ROS_INFO("%s superseded by %s before its frame could be resolved", pending_->goal.source().c_str(),
+             goal.source().c_str());
+    pending_->goal.end({ 0, GoalOutcome::kCanceled, "superseded by a newer goal before its frame could be resolved" });
   }
-  goal.wait_deadline = ros::WallTime::now() + ros::WallDuration(kTransformTimeout);
-  pending_ = std::move(goal);
+  requested.header.frame_id = frame;
+  pending_ = PendingGoal{ std::move(goal), requested, ros::WallTime::now() + ros::WallDuration(kTransformTimeout) };
   resolvePendingGoal();
 }
 
@@ -351,203 +337,95 @@ void PostureController::resolvePendingGoal()
   {
     return;
   }
-  const std::string frame = pending_->requested.header.frame_id;  // a copy: pending_ is moved from below
+  const std::string frame = pending_->requested.header.frame_id;  // a copy: pending_ is reset below
   std::string tf_error;
   // A zero stamp means "the latest transform"; otherwise the transform at the goal's stamp.
-  const ros::Time stamp = pending_->requested.header.stamp;
-  if (tf_buffer_->canTransform(odomFrame(), frame, stamp, ros::Duration(0.0), &tf_error))
+  if (tf_buffer_->canTransform(odom_frame_, frame, pending_->requested.header.stamp, ros::Duration(0.0), &tf_error))
   {
     geometry_msgs::PoseStamped in_odom;
     try
     {
-      tf_buffer_->transform(pending_->requested, in_odom, odomFrame());
+      tf_buffer_->transform(pending_->requested, in_odom, odom_frame_);
     }
     catch (const tf2::TransformException& e)
     {
       tf_error = e.what();
       in_odom.header.frame_id.clear();
     }
-    if (in_odom.header.frame_id == odomFrame())
+    if (in_odom.header.frame_id == odom_frame_)
     {
-      Goal goal = std::move(*pending_);
+      ActionGoal goal = std::move(pending_->goal);
       pending_.reset();
-      const PoseCheck check = checkPlanarPose(toPoseInput(in_odom.pose), goal.field_prefix + " in " + odomFrame());
+      const PoseCheck check = checkPlanarPose(toPoseInput(in_odom.pose), "target_pose.pose in " + odom_frame_);
       if (!check.valid)
       {
-        refuse(goal, "after the transform from header.frame_id '" + frame + "' into '" + odomFrame() +
-                         "': " + check.error);
+        const std::string reason = "after the transform from header.frame_id '" + frame + "' into '" + odom_frame_ +
+                                   "': " + check.error;
+        ROS_WARN("refused %s: %s", goal.source().c_str(), reason.c_str());
+        goal.refuse(reason);
         return;
       }
       activate(std::move(goal), check.pose);
       return;
     }
   }
-  if (ros::WallTime::now() > pending_->wait_deadline)
+  if (ros::WallTime::now() > pending_->deadline)
   {
-    Goal goal = std::move(*pending_);
+    ActionGoal goal = std::move(pending_->goal);
     pending_.reset();
     std::ostringstream reason;
-    reason << "header.frame_id '" << frame << "' cannot be transformed into '" << odomFrame() << "' within "
+    reason << "header.frame_id '" << frame << "' cannot be transformed into '" << odom_frame_ << "' within "
            << kTransformTimeout << " s: " << tf_error;
-    refuse(goal, reason.str());
+    ROS_WARN("refused %s: %s", goal.source().c_str(), reason.str().c_str());
+    goal.refuse(reason.str());
   }
 }
 
-void PostureController::activate(Goal goal, const Pose2D& pose_in_odom)
+void PostureController::activate(ActionGoal goal, const Pose2D& pose_in_odom)
 {
-  if (active_ && !active_->reached)
+  const GoalId id = next_goal_id_++;
+  const std::optional<GoalEnd> preempted = core_.setGoal(id, pose_in_odom, toNs(ros::Time::now()));
+  if (preempted && active_)
   {
-    ROS_INFO("%s preempted by %s", active_->source.c_str(), goal.source.c_str());
-    finish(*active_, Outcome::kCanceled, "preempted by a new goal");
+    ROS_INFO("%s preempted by %s", active_->goal.source().c_str(), goal.source().c_str());
+    active_->goal.end(*preempted);
   }
-  goal.pose = pose_in_odom;
-  goal.accepted = ros::Time();  // set by the first control tick that drives it
-  goal.reached = false;
-  if (goal.handle)
-  {
-    goal.handle->setAccepted();
-  }
-  if (goal.move_base_handle)
-  {
-    goal.move_base_handle->setAccepted();
-  }
-  ROS_INFO("%s accepted: %s in '%s'", goal.source.c_str(), describePose(goal.pose).c_str(), odomFrame().c_str());
-  active_ = std::move(goal);
-}
-
-void PostureController::refuse(Goal& goal, const std::string& reason)
-{
-  ROS_WARN("refused %s: %s", goal.source.c_str(), reason.c_str());
-  if (goal.handle)
-  {
-    diffbot_msgs::GoToPoseResult result;
-    result.reached = false;
-    result.message = reason;
-    // position_error, yaw_error and elapsed stay 0: the goal was never driven to.
-    goal.handle->setAccepted();
-    goal.handle->setAborted(result, reason);
-  }
-  if (goal.move_base_handle)
-  {
-    goal.move_base_handle->setAccepted();
-    goal.move_base_handle->setAborted(move_base_msgs::MoveBaseResult(), reason);
-  }
-}
-
-void PostureController::finish(Goal& goal, Outcome outcome, const std::string& text, const ros::Time& now)
-{
-  if (goal.move_base_handle)
-  {
-    // move_base's result is empty: the outcome is in the status and its text.
-    const move_base_msgs::MoveBaseResult empty;
-    switch (outcome)
-    {
-      case Outcome::kSucceeded:
-        goal.move_base_handle->setSucceeded(empty, text);
-        break;
-      case Outcome::kAborted:
-        goal.move_base_handle->setAborted(empty, text);
-        break;
-      case Outcome::kCanceled:
-        goal.move_base_handle->setCanceled(empty, text);
-        break;
-    }
-  }
-  if (!goal.handle)
-  {
-    return;
-  }
-  diffbot_msgs::GoToPoseResult result;
-  result.message = outcome == Outcome::kSucceeded ? "" : text;
-  const uint8_t status = goal.handle->getGoalStatus().status;
-  const bool started = status == actionlib_msgs::GoalStatus::ACTIVE ||
-                       status == actionlib_msgs::GoalStatus::PREEMPTING;
-  if (started && have_odom_)
-  {
-    const PostureErrors errors = postureErrors(robot_, goal.pose);
-    result.reached = outcome == Outcome::kSucceeded;
-    result.position_error = errors.rho;
-    result.yaw_error = errors.yaw_error;
-    const ros::Time end = now.isZero() ? ros::Time::now() : now;
-    result.elapsed = goal.accepted.isZero() ? 0.0 : (end - goal.accepted).toSec();
-  }
-  switch (outcome)
-  {
-    case Outcome::kSucceeded:
-      goal.handle->setSucceeded(result, text);
-      break;
-    case Outcome::kAborted:
-      goal.handle->setAborted(result, text);
-      break;
-    case Outcome::kCanceled:
-      goal.handle->setCanceled(result, text);
-      break;
-  }
+  goal.accept();
+  ROS_INFO("%s accepted: %s in '%s'", goal.source().c_str(), describePose(pose_in_odom).c_str(), odom_frame_.c_str());
+  active_ = ActiveGoal{ id, std::move(goal) };
 }
 
 void PostureController::reconfigureCallback(PostureControllerConfig& config, uint32_t /*level*/)
 {
-  ControllerParams candidate = params_;
-  candidate.gains = { config.K1, config.K2, config.K3 };
-  candidate.xy_tolerance = config.xy_tolerance;
-  candidate.yaw_tolerance = config.yaw_tolerance;
-  candidate.limits.max_wheel_speed = config.max_wheel_speed;
-  const std::string error = candidate.validate();
+  const ControllerParams before = core_.params();
+  const std::string error = core_.setTuning({ config.K1, config.K2, config.K3 }, config.xy_tolerance,
+                                            config.yaw_tolerance, config.max_wheel_speed);
+  const ControllerParams& now = core_.params();
   if (!error.empty())
   {
     ROS_ERROR("dynamic_reconfigure refused: %s; the previous values stay", error.c_str());
-    config.K1 = params_.gains.k1;
-    config.K2 = params_.gains.k2;
-    config.K3 = params_.gains.k3;
-    config.xy_tolerance = params_.xy_tolerance;
-    config.yaw_tolerance = params_.yaw_tolerance;
-    config.max_wheel_speed = params_.limits.max_wheel_speed;
+    copyTunables(now, config);
     return;
   }
-  const std::string gain_error = law_.setGains(candidate.gains);
-  if (!gain_error.empty())  // cannot happen after validate(); kept as a guard
-  {
-    ROS_ERROR("dynamic_reconfigure refused: %s", gain_error.c_str());
-    return;
-  }
-  const bool changed = candidate.gains.k1 != params_.gains.k1 || candidate.gains.k2 != params_.gains.k2 ||
-                       candidate.gains.k3 != params_.gains.k3 || candidate.xy_tolerance != params_.xy_tolerance ||
-                       candidate.yaw_tolerance != params_.yaw_tolerance ||
-                       candidate.limits.max_wheel_speed != params_.limits.max_wheel_speed;
-  params_ = candidate;
+  const bool changed = now.gains.k1 != before.gains.k1 || now.gains.k2 != before.gains.k2 ||
+                       now.gains.k3 != before.gains.k3 || now.xy_tolerance != before.xy_tolerance ||
+                       now.yaw_tolerance != before.yaw_tolerance ||
+                       now.limits.max_wheel_speed != before.limits.max_wheel_speed;
   if (changed)
   {
-    ROS_INFO("reconfigured: K1 %g, K2 %g, K3 %g, tolerances %g m / %g rad, max wheel speed %g rad/s",
-             params_.gains.k1, params_.gains.k2, params_.gains.k3, params_.xy_tolerance, params_.yaw_tolerance,
-             params_.limits.max_wheel_speed);
+    ROS_INFO("reconfigured: K1 %g, K2 %g, K3 %g, tolerances %g m / %g rad, max wheel speed %g rad/s", now.gains.k1,
+             now.gains.k2, now.gains.k3, now.xy_tolerance, now.yaw_tolerance, now.limits.max_wheel_speed);
   }
 }
 
-void PostureController::sendCommand(const WheelCommand& command, const ros::Time& stamp, bool driving)
+void PostureController::sendCommand(const WheelCommand& command, const ros::Time& stamp)
 {
-  if (!params_.lockstep && !driving && !driving_)
-  {
-    return;  // quiet: the zero that ended the last drive has been sent
-  }
-  if (driving && !driving_)
-  {
-    command_frequency_->clear();  // the rate is measured from the start of each drive
-  }
-  driving_ = driving;
-  WheelCommand finite = command;
-  const bool is_finite = std::isfinite(command.wheels.right) && std::isfinite(command.wheels.left) &&
-                         std::isfinite(command.body.v) && std::isfinite(command.body.omega);
-  if (!is_finite)
-  {
-    ROS_ERROR_THROTTLE(kWarnThrottlePeriod, "non-finite command replaced by zero");
-    finite = WheelCommand();
-  }
   // A new message each time: a published shared message goes to in-process subscribers as is.
-  if (params_.output == OutputType::kCmdVel)
+  if (core_.params().output == OutputType::kCmdVel)
   {
     auto msg = boost::make_shared<geometry_msgs::Twist>();
-    msg->linear.x = finite.body.v;
-    msg->angular.z = finite.body.omega;
+    msg->linear.x = command.body.v;
+    msg->angular.z = command.body.omega;
     command_pub_.publish(msg);
   }
   else
@@ -555,252 +433,131 @@ void PostureController::sendCommand(const WheelCommand& command, const ros::Time
     auto msg = boost::make_shared<diffbot_msgs::WheelVelocities>();
     msg->header.stamp = stamp;
     msg->header.frame_id = "base_link";
-    msg->right = finite.wheels.right;
-    msg->left = finite.wheels.left;
+    msg->right = command.wheels.right;
+    msg->left = command.wheels.left;
     command_pub_.publish(msg);
   }
   command_frequency_->tick();
 }
 
+void PostureController::timerTick(const ros::Time& now)
+{
+  forwardTopicGoal(now);
+  if (!core_.params().lockstep)
+  {
+    controlStep(now);
+    return;
+  }
+  // Lockstep ticks are driven by the odometry stamped at them (odomCallback); the clock only
+  // reports odometry that is missing or overdue.
+  if (const std::optional<TickResult> report = core_.lockstepClockTick(toNs(now)))
+  {
+    publishResult(*report);
+    diagnostics_.update();
+  }
+}
+
+void PostureController::controlStep(const ros::Time& now)
+{
+  resolvePendingGoal();
+  publishResult(core_.tick(toNs(now)));
+  diagnostics_.update();  // publishes at its own period (~diagnostic_period of ROS time)
+}
+
+void PostureController::publishResult(const TickResult& result)
+{
+  logLines(result.log);
+  const ros::Time stamp = fromNs(result.stamp_ns);
+  for (const GoalEnd& end : result.ended)
+  {
+    if (active_ && active_->id == end.id)
+    {
+      ROS_INFO("%s reached after %.3f s: position error %.4f m, yaw error %.4f rad", active_->goal.source().c_str(),
+               end.elapsed, end.position_error, end.yaw_error);
+      active_->goal.end(end);
+    }
+  }
+  if (result.send_command)
+  {
+    if (result.drive_started)
+    {
+      command_frequency_->clear();  // the rate is measured from the start of each drive
+    }
+    if (result.command_replaced)
+    {
+      ROS_ERROR_THROTTLE(kWarnThrottlePeriod, "non-finite command replaced by zero");
+    }
+    sendCommand(result.command, stamp);
+  }
+
+  auto state = boost::make_shared<diffbot_msgs::ControllerState>();
+  state->header.stamp = stamp;
+  state->header.frame_id = odom_frame_;
+  state->status = stateStatus(result.status);
+  state->message = result.message;
+  if (result.has_goal)
+  {
+    state->goal.header.stamp = fromNs(result.goal_start_ns);
+    state->goal.header.frame_id = odom_frame_;
+    state->goal.pose.position.x = result.goal.x;
+    state->goal.pose.position.y = result.goal.y;
+    state->goal.pose.orientation = yawToMsg(result.goal.yaw);
+  }
+  if (result.has_errors)
+  {
+    state->rho = result.errors.rho;
+    state->alpha = result.errors.alpha;
+    state->delta = result.errors.delta;
+    state->yaw_error = result.errors.yaw_error;
+  }
+  if (result.status == ControlStatus::kActive)
+  {
+    state->v = result.command.body.v;
+    state->omega = result.command.body.omega;
+    state->wheel_right = result.command.wheels.right;
+    state->wheel_left = result.command.wheels.left;
+  }
+  state_pub_.publish(state);
+
+  if (result.feedback_due && active_ && active_->id == result.goal_id)
+  {
+    active_->goal.feedback(result.errors, result.robot, stamp, odom_frame_);
+  }
+}
+
 void PostureController::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
 {
   command_frequency_->run(status);  // always, so its window moves on while quiet
-  if (!params_.lockstep && !driving_)
+  if (!core_.commandsDue())
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, "quiet: commands only while a goal is driven");
   }
   status.add("topic", command_pub_.getTopic());
 }
 
-void PostureController::publishState(const diffbot_msgs::ControllerState& state)
-{
-  have_state_ = true;
-  last_status_ = state.status;
-  last_message_ = state.message;
-  state_pub_.publish(boost::make_shared<diffbot_msgs::ControllerState>(state));
-}
-
 void PostureController::statusDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
 {
-  if (!have_odom_)
+  const std::optional<TickResult>& last = core_.lastResult();
+  if (!core_.haveOdometry())
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no odometry on " + odom_sub_.getTopic());
   }
-  else if (have_state_ && last_status_ == diffbot_msgs::ControllerState::ODOM_TIMEOUT)
+  else if (last && last->status == ControlStatus::kOdomTimeout)
   {
-    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, last_message_);
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, last->message);
   }
   else
   {
-    status.summary(diagnostic_msgs::DiagnosticStatus::OK, have_state_ ? last_message_ : "starting");
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, last ? last->message : "starting");
   }
-  if (have_odom_)
+  if (core_.haveOdometry())
   {
-    status.add("odometry age [s]", (ros::Time::now() - last_odom_time_).toSec());
+    status.add("odometry age [s]", (ros::Time::now() - fromNs(core_.odometryReceivedNs())).toSec());
   }
-  status.add("odom_timeout [s]", params_.odom_timeout);
-  std::string name = "none yet";
-  if (have_state_)
-  {
-    switch (last_status_)
-    {
-      case diffbot_msgs::ControllerState::IDLE:
-        name = "IDLE";
-        break;
-      case diffbot_msgs::ControllerState::ACTIVE:
-        name = "ACTIVE";
-        break;
-      case diffbot_msgs::ControllerState::REACHED:
-        name = "REACHED";
-        break;
-      case diffbot_msgs::ControllerState::ODOM_TIMEOUT:
-        name = "ODOM_TIMEOUT";
-        break;
-      default:
-        name = std::to_string(last_status_);
-        break;
-    }
-  }
-  status.add("status", name);
-  status.add("goal", active_ ? describePose(active_->pose) : std::string("none"));
-}
-
-void PostureController::timerTick(const ros::Time& now)
-{
-  forwardTopicGoal(now);
-  if (!params_.lockstep)
-  {
-    controlStep(now);
-    return;
-  }
-  // Lockstep ticks are driven by the odometry stamped at them (odomCallback). The clock only
-  // reports odometry that is missing or overdue, and neither commands nor takes the tick: the
-  // simulator waits for this tick's command, and the odometry stamped at the tick is still in
-  // flight (or the simulator has stopped). A zero command stamped with the tick would stand in for
-  // the real one, and a tick taken here would make the controller skip that odometry when it comes,
-  // and the simulator wait for its command for ever.
-  if (!have_odom_)
-  {
-    reportMissingOdometry(now, "no odometry yet on " + odom_sub_.getTopic() +
-                                   ": lockstep, the first odometry stamped at a tick drives the first tick");
-  }
-  else if (last_tick_ < now && (now - odom_stamp_).toSec() > params_.odom_timeout)
-  {
-    std::ostringstream text;
-    text << "odometry on " << odom_sub_.getTopic() << " is " << (now - odom_stamp_).toSec()
-         << " s behind the clock (odom_timeout " << params_.odom_timeout
-         << " s): lockstep, waiting for it without commanding";
-    reportMissingOdometry(now, text.str());
-  }
-}
-
-void PostureController::reportMissingOdometry(const ros::Time& now, const std::string& text)
-{
-  if (!odom_stale_ && have_odom_)
-  {
-    ROS_WARN("%s", text.c_str());
-    odom_stale_ = true;
-  }
-  diffbot_msgs::ControllerState state;
-  state.header.stamp = now;
-  state.header.frame_id = odomFrame();
-  state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
-  state.message = text;
-  publishState(state);
-  diagnostics_.update();
-}
-
-bool PostureController::isControlTick(const ros::Time& stamp) const
-{
-  const int64_t ns = static_cast<int64_t>(stamp.toNSec());
-  const int64_t nearest = (ns + control_period_ns_ / 2) / control_period_ns_ * control_period_ns_;
-  return std::abs(ns - nearest) <= kTickToleranceNs;
-}
-
-void PostureController::controlStep(const ros::Time& now)
-{
-  last_tick_ = now;
-  publishControl(now);
-  diagnostics_.update();  // publishes at its own period (~diagnostic_period of ROS time)
-}
-
-void PostureController::publishControl(const ros::Time& now)
-{
-  resolvePendingGoal();
-
-  diffbot_msgs::ControllerState state;
-  state.header.stamp = now;
-  state.header.frame_id = odomFrame();
-  if (active_ && active_->accepted.isZero())
-  {
-    // Time is counted from the first tick that drives the goal, not from its arrival between ticks,
-    // so elapsed times are whole control periods and repeatable.
-    active_->accepted = now;
-  }
-  if (active_)
-  {
-    state.goal.header.stamp = active_->accepted;
-    state.goal.header.frame_id = odomFrame();
-    state.goal.pose.position.x = active_->pose.x;
-    state.goal.pose.position.y = active_->pose.y;
-    state.goal.pose.orientation = yawToMsg(active_->pose.yaw);
-  }
-
-  if (!have_odom_)
-  {
-    // Nothing is commanded before the first odometry.
-    state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
-    state.message = "waiting for the first odometry on " + odom_sub_.getTopic();
-    publishState(state);
-    return;
-  }
-
-  const double odom_age = (now - last_odom_time_).toSec();
-  if (odom_age > params_.odom_timeout)
-  {
-    std::ostringstream text;
-    text << "odometry on " << odom_sub_.getTopic() << " is " << odom_age << " s old (odom_timeout "
-         << params_.odom_timeout << " s): commanding zero until it returns";
-    if (!odom_stale_)
-    {
-      ROS_WARN("%s", text.str().c_str());
-      odom_stale_ = true;
-    }
-    state.status = diffbot_msgs::ControllerState::ODOM_TIMEOUT;
-    state.message = text.str();
-    sendCommand({}, now, false);  // one zero, then quiet until the odometry returns
-    publishState(state);
-    return;
-  }
-  if (odom_stale_)
-  {
-    ROS_INFO("odometry on %s is back: control resumes", odom_sub_.getTopic().c_str());
-    odom_stale_ = false;
-  }
-
-  if (!active_)
-  {
-    state.status = diffbot_msgs::ControllerState::IDLE;
-    state.message = "no goal";
-    sendCommand({}, now, false);
-    publishState(state);
-    return;
-  }
-
-  const PostureErrors errors = postureErrors(robot_, active_->pose);
-  state.rho = errors.rho;
-  state.alpha = errors.alpha;
-  state.delta = errors.delta;
-  state.yaw_error = errors.yaw_error;
-
-  if (!active_->reached && goalReached(robot_, robot_velocity_, active_->pose, params_.xy_tolerance,
-                                       params_.yaw_tolerance, params_.stopping_time))
-  {
-    active_->reached = true;
-    const double elapsed = (now - active_->accepted).toSec();
-    ROS_INFO("%s reached after %.3f s: position error %.4f m, yaw error %.4f rad", active_->source.c_str(), elapsed,
-             errors.rho, errors.yaw_error);
-    finish(*active_, Outcome::kSucceeded, "reached", now);
-  }
-
-  if (active_->reached)
-  {
-    state.status = diffbot_msgs::ControllerState::REACHED;
-    state.message = "goal reached: holding";
-    sendCommand({}, now, false);
-    publishState(state);
-    return;
-  }
-
-  const WheelCommand command =
-      limitVelocity(law_.command(errors), params_.wheel_radius, params_.wheel_separation, params_.limits);
-  state.status = diffbot_msgs::ControllerState::ACTIVE;
-  state.message = "driving to the goal";
-  state.v = command.body.v;
-  state.omega = command.body.omega;
-  state.wheel_right = command.wheels.right;
-  state.wheel_left = command.wheels.left;
-  sendCommand(command, now, true);
-  publishState(state);
-
-  if (active_->handle)
-  {
-    diffbot_msgs::GoToPoseFeedback feedback;
-    feedback.rho = errors.rho;
-    feedback.alpha = errors.alpha;
-    feedback.delta = errors.delta;
-    active_->handle->publishFeedback(feedback);
-  }
-  if (active_->move_base_handle)
-  {
-    move_base_msgs::MoveBaseFeedback feedback;
-    feedback.base_position.header.stamp = now;
-    feedback.base_position.header.frame_id = odomFrame();
-    feedback.base_position.pose.position.x = robot_.x;
-    feedback.base_position.pose.position.y = robot_.y;
-    feedback.base_position.pose.orientation = yawToMsg(robot_.yaw);
-    active_->move_base_handle->publishFeedback(feedback);
-  }
+  status.add("odom_timeout [s]", core_.params().odom_timeout);
+  status.add("status", last ? statusName(last->status) : "none yet");
+  const std::optional<Pose2D> goal = core_.activeGoal();
+  status.add("goal", goal ? describePose(*goal) : std::string("none"));
 }
 
 }  // namespace diffbot_control

@@ -1,15 +1,12 @@
 #pragma once
 
 #include <actionlib/goal_id_generator.h>
-#include <actionlib/server/action_server.h>
 #include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <diffbot_msgs/ControllerState.h>
-#include <diffbot_msgs/GoToPoseAction.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
-#include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
@@ -20,8 +17,9 @@
 #include <string>
 
 #include "diffbot_control/PostureControllerConfig.h"
+#include "action_goal.h"
+#include "diffbot_control/controller_core.h"
 #include "diffbot_control/controller_params.h"
-#include "diffbot_control/posture_law.h"
 
 namespace diffbot_control
 {
@@ -39,8 +37,6 @@ constexpr uint32_t kQueueSize = 10;
 /// recorder in another process (scenario runner, rosbag) may fall behind for a while; a short queue
 /// would drop the states it records.
 constexpr uint32_t kOutputQueueSize = 2000;
-/// A stamp within this of k / control_rate is on the tick grid (stamps are whole ns) [ns].
-constexpr int64_t kTickToleranceNs = 1000;
 /// Hardware id of the controller's diagnostics on /diagnostics.
 constexpr char kDiagnosticsHardwareId[] = "posture_controller";
 /// Name of the diagnostic task reporting the controller's status and the odometry age.
@@ -66,7 +62,8 @@ constexpr int kCommandRateWindow = 5;
 ControllerParams readControllerParams(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
 
 /**
- * \brief ROS interface of the posture controller.
+ * \brief ROS interface of the posture controller: maps actionlib, tf2, dynamic_reconfigure and
+ *        diagnostics onto ControllerCore, which decides every tick.
  *
  * Subscribes `odom` (nav_msgs/Odometry), serves the action `go_to_pose` (diffbot_msgs/GoToPose) and
  * `move_base` (move_base_msgs/MoveBase, unless ~serve_move_base is false), and takes goals on the
@@ -91,11 +88,6 @@ ControllerParams readControllerParams(const ros::NodeHandle& nh, const ros::Node
 class PostureController
 {
 public:
-  using GoToPoseServer = actionlib::ActionServer<diffbot_msgs::GoToPoseAction>;
-  using GoalHandle = GoToPoseServer::GoalHandle;
-  using MoveBaseServer = actionlib::ActionServer<move_base_msgs::MoveBaseAction>;
-  using MoveBaseHandle = MoveBaseServer::GoalHandle;
-
   /**
    * \brief Advertises and subscribes; the owner calls timerTick(). The parameters are read by the owner
    *        (readControllerParams) and the TF buffer is filled by the owner's listener, shared by the
@@ -117,25 +109,18 @@ public:
   void timerTick(const ros::Time& now);
 
 private:
-  /// A goal from the topic or the action, from arrival to its end.
-  struct Goal
+  /// A goal in another frame, waiting for tf2 to bring it into odom.
+  struct PendingGoal
   {
-    geometry_msgs::PoseStamped requested;  ///< as received
-    std::optional<GoalHandle> handle;      ///< set for go_to_pose goals (every topic goal is one)
-    std::optional<MoveBaseHandle> move_base_handle;  ///< set for move_base goals
-    std::string source;                    ///< for messages: "go_to_pose goal '<id>'" or "move_base goal '<id>'"
-    std::string field_prefix;              ///< name of the pose field in refusals
-    ros::WallTime wait_deadline;           ///< end of the wait for tf2 [wall clock]
-    Pose2D pose;                           ///< the goal in odom, once accepted [m, m, rad]
-    ros::Time accepted;                    ///< first control tick that drove it (zero before) [ROS time]
-    bool reached = false;                  ///< reached and reported; the robot is held
+    ActionGoal goal;
+    geometry_msgs::PoseStamped requested;  ///< as received, with its frame normalised
+    ros::WallTime deadline;                ///< end of the wait for tf2 [wall clock]
   };
-
-  enum class Outcome
+  /// The goal the core drives or holds.
+  struct ActiveGoal
   {
-    kSucceeded,
-    kAborted,
-    kCanceled
+    GoalId id;
+    ActionGoal goal;
   };
 
   void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
@@ -144,55 +129,31 @@ private:
   /// Publishes the newest topic goal, if any, as a go_to_pose goal (with a new id) to this node's
   /// own action server. \param now the control tick [ROS time]
   void forwardTopicGoal(const ros::Time& now);
-  void actionGoalCallback(GoalHandle handle);
-  void actionCancelCallback(GoalHandle handle);
-  void moveBaseGoalCallback(MoveBaseHandle handle);
-  void moveBaseCancelCallback(MoveBaseHandle handle);
-  /// Cancels the active or pending goal when `matches` says it is the one.
-  template <typename Matches>
-  void cancelGoal(Matches matches);
+  /// Cancels the active or pending goal of `handle` (either action's).
+  template <typename Handle>
+  void cancelGoal(const Handle& handle);
   void reconfigureCallback(PostureControllerConfig& config, uint32_t level);
-  /// One control period at the given tick: the outputs (publishControl), then the diagnostics.
+  /// One control period at the given tick: a goal waiting for tf2, the core's tick, the diagnostics.
   void controlStep(const ros::Time& now);
-  /// True when a stamp lies on the control tick grid k / control_rate (within kTickToleranceNs).
-  bool isControlTick(const ros::Time& stamp) const;
-  /// Errors, law, wheel_cmd, controller_state and action feedback of one control tick.
-  void publishControl(const ros::Time& now);
-  /// Lockstep, odometry missing or overdue on the clock: ODOM_TIMEOUT state with `text`, no
-  /// command, the tick not taken (a warning when odometry that came before is overdue).
-  void reportMissingOdometry(const ros::Time& now, const std::string& text);
-  /// Publishes controller_state and keeps its status and message for the diagnostics.
-  void publishState(const diffbot_msgs::ControllerState& state);
+  /// Logs, ends goals, publishes the command, controller_state and feedback of one tick's result.
+  void publishResult(const TickResult& result);
   /// Diagnostic task: the controller status (ERROR on ODOM_TIMEOUT) and the odometry age.
   void statusDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
   /// Diagnostic task: the command rate while commands are due (driving, or every tick in lockstep).
   void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
-  /// Validates a goal's fields and either refuses it, accepts it, or holds it for tf2.
-  void submit(Goal goal);
+  /// Checks a goal's pose and either refuses it, activates it, or holds it for tf2.
+  void submit(ActionGoal goal);
   /// Tries (without waiting) to bring the goal held for tf2 into odom; refuses it after kTransformTimeout.
   void resolvePendingGoal();
-  /// Makes a goal in odom the active one, preempting the previous.
-  void activate(Goal goal, const Pose2D& pose_in_odom);
-  /// Logs one warning and, for action goals, aborts it with the reason. The active goal is untouched.
-  void refuse(Goal& goal, const std::string& reason);
-  /// Sends the action result of a goal (no-op for topic goals).
-  /// \param now the control tick for results sent from it; zero: the current time
-  void finish(Goal& goal, Outcome outcome, const std::string& text, const ros::Time& now = ros::Time());
-  /// Publishes a command on wheel_cmd or cmd_vel (non-finite values become zero). Outside lockstep a
-  /// command that does not drive (zero) is sent only once after the last driving one.
-  /// \param command the limited wheel speeds and body velocity
-  /// \param stamp the control tick [ROS time]
-  /// \param driving true while a goal is driven to
-  void sendCommand(const WheelCommand& command, const ros::Time& stamp, bool driving);
-  /// The frame goals are expressed in by the controller (odometry's frame).
-  const std::string& odomFrame() const { return odom_frame_; }
+  /// Hands a goal in odom to the core, ending the one it preempts.
+  void activate(ActionGoal goal, const Pose2D& pose_in_odom);
+  /// Publishes a command on wheel_cmd or cmd_vel. \param stamp the control tick [ROS time]
+  void sendCommand(const WheelCommand& command, const ros::Time& stamp);
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
-  ControllerParams params_;
-  PostureLaw law_;
-
+  ControllerCore core_;
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
 
   ros::Publisher command_pub_;      ///< wheel_cmd or cmd_vel (~output)
@@ -211,26 +172,12 @@ private:
   diagnostic_updater::Updater diagnostics_;
   double expected_command_rate_ = 0.0;  ///< control_rate, referenced by command_frequency_ [Hz]
   std::unique_ptr<diagnostic_updater::FrequencyStatus> command_frequency_;
-  bool driving_ = false;  ///< the last command sent drove to a goal (outside lockstep: a zero is due when it ends)
-  bool have_state_ = false;          ///< a controller_state has been published
-  uint8_t last_status_ = 0;          ///< status of the latest controller_state
-  std::string last_message_;         ///< message of the latest controller_state
 
-  int64_t control_period_ns_ = 0;  ///< 1 / control_rate [ns]
-
-  // Latest odometry.
-  bool have_odom_ = false;
-  Pose2D robot_;
-  BodyVelocity robot_velocity_;  ///< measured v [m/s], omega [rad/s] (odom twist, base_link)
-  ros::Time last_odom_time_;
-  ros::Time odom_stamp_;                  ///< header stamp of the latest odometry [sim time]
-  ros::Time last_tick_;                   ///< the last tick computed [sim time]
-  std::string odom_frame_ = kDefaultOdomFrame;
-  bool odom_stale_ = false;
-
+  std::string odom_frame_ = kDefaultOdomFrame;  ///< frame of the goals: the odometry's
   geometry_msgs::PoseStamped::ConstPtr queued_topic_goal_;  ///< newest topic goal, until the next tick
-  std::optional<Goal> active_;   ///< the goal being driven to or held
-  std::optional<Goal> pending_;  ///< a valid goal waiting for tf2
+  GoalId next_goal_id_ = 1;
+  std::optional<ActiveGoal> active_;   ///< the goal the core drives or holds
+  std::optional<PendingGoal> pending_;  ///< a valid goal waiting for tf2
 };
 
 }  // namespace diffbot_control

@@ -48,11 +48,9 @@ constexpr double kStartupTimeout = 10.0;     // wall deadline for connections [s
 constexpr double kWallCap = 60.0;            // wall cap of any single wait [s]
 constexpr double kReachDeadline = 20.0;      // sim deadline to reach a goal [s]
 constexpr double kReactionTime = 0.2;        // sim time for the controller to react to an input [s]
-constexpr double kQuietWindow = 1.0;         // sim time watched for commands that must not come [s]
 constexpr double kRefusalDeadline = 20.0;    // sim deadline for a refusal, including the 1 s wall tf2 wait [s]
 constexpr double kXyTolerance = 0.005;       // as in posture_controller_node.test [m]
 constexpr double kYawTolerance = 0.02;       // as in posture_controller_node.test [rad]
-constexpr double kOdomTimeout = 0.5;         // as in posture_controller_node.test [s]
 constexpr double kWheelRadius = 0.033;       // [m]
 constexpr double kWheelSeparation = 0.16;    // [m]
 constexpr double kExact = 1.0e-9;            // equality of values passed through [m, rad]
@@ -351,40 +349,6 @@ std::unique_ptr<World> PostureControllerNode::world_;
 std::unique_ptr<GoToPoseClient> PostureControllerNode::main_client_;
 std::unique_ptr<GoToPoseClient> PostureControllerNode::other_client_;
 
-// Must stay the first test: nothing has published odometry yet.
-TEST_F(PostureControllerNode, NothingIsCommandedBeforeTheFirstOdometryNorWhileIdle)
-{
-  World& w = *world_;
-  w.publish_odom_ = false;
-  ASSERT_TRUE(w.runUntil([&] { return w.state_count_ > 5; }, kReachDeadline));
-  EXPECT_EQ(w.state_.status, ControllerState::ODOM_TIMEOUT);
-  EXPECT_TRUE(contains(w.state_.message, "first odometry")) << w.state_.message;
-  EXPECT_EQ(w.wheel_count_, 0u);
-  w.publish_odom_ = true;
-  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::IDLE); }, kReactionTime));
-  // Idle and not in lockstep: quiet, as move_base is (teleop may drive the robot meanwhile).
-  w.runFor(kQuietWindow);
-  EXPECT_TRUE(w.stateIs(ControllerState::IDLE));
-  EXPECT_EQ(w.wheel_count_, 0u);
-}
-
-TEST_F(PostureControllerNode, OneZeroCommandWhenAGoalIsReachedThenQuiet)
-{
-  World& w = *world_;
-  w.placeRobot(0.0, 0.0, 0.0);
-  w.goal_pub_.publish(makeGoal(0.05, 0.02, 0.0));
-  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE) && w.stateGoalIs(0.05, 0.02); },
-                         kReactionTime));
-  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::REACHED); }, kReachDeadline));
-  w.runFor(kReactionTime);
-  EXPECT_EQ(w.wheel_.right, 0.0);
-  EXPECT_EQ(w.wheel_.left, 0.0);
-  const size_t after_reached = w.wheel_count_;
-  w.runFor(kQuietWindow);
-  EXPECT_TRUE(w.stateIs(ControllerState::REACHED));
-  EXPECT_EQ(w.wheel_count_, after_reached) << "commands while holding a reached goal";
-}
-
 TEST_F(PostureControllerNode, TopicGoalReachesPaperPointAReversingFirst)
 {
   World& w = *world_;
@@ -413,6 +377,7 @@ TEST_F(PostureControllerNode, ActionGoalSucceedsWithResultAndFeedback)
   World& w = *world_;
   ASSERT_TRUE(connectClients());
   w.placeRobot(0.0, 0.0, 0.0);
+  const size_t reached_logs = w.logsContaining(rosgraph_msgs::Log::INFO, "reached after");
   size_t feedback_count = 0;
   main_client_->sendGoal(makeActionGoal(makeGoal(0.1, 0.1, 0.5)), GoToPoseClient::SimpleDoneCallback(),
                          GoToPoseClient::SimpleActiveCallback(),
@@ -432,11 +397,11 @@ TEST_F(PostureControllerNode, ActionGoalSucceedsWithResultAndFeedback)
   EXPECT_GT(feedback_count, 0u);
   EXPECT_LT(std::hypot(w.x_ - 0.1, w.y_ - 0.1), kXyTolerance);
   EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(0.5 - w.yaw_)), kYawTolerance);
-  // One log line per reached goal: the near goal of OneZeroCommand..., A on the topic, then this one.
-  EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::INFO, "reached after") >= 3; },
-                         kReactionTime));
+  // One log line per reached goal.
+  EXPECT_TRUE(w.runUntil(
+      [&] { return w.logsContaining(rosgraph_msgs::Log::INFO, "reached after") >= reached_logs + 1; }, kReactionTime));
   w.runFor(kReactionTime);
-  EXPECT_EQ(w.logsContaining(rosgraph_msgs::Log::INFO, "reached after"), 3u);
+  EXPECT_EQ(w.logsContaining(rosgraph_msgs::Log::INFO, "reached after"), reached_logs + 1);
 }
 
 TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
@@ -465,10 +430,15 @@ TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
   tilted.pose.orientation.w = std::cos(0.3);
   geometry_msgs::PoseStamped bad_y = makeGoal(0.2, 0.2, 0.0);
   bad_y.pose.position.y = inf;
+  // Topic goals are taken one per control tick, the newest: each is refused before the next is sent.
+  size_t topic_refusals = 0;
   for (const auto& bad : { bad_x, tilted, bad_y })
   {
     w.goal_pub_.publish(bad);
-    w.runFor(kReactionTime);
+    ++topic_refusals;
+    EXPECT_TRUE(w.runUntil(
+        [&] { return w.logsContaining(rosgraph_msgs::Log::WARN, "refused") >= warnings_before + topic_refusals; },
+        kRefusalDeadline));
     EXPECT_TRUE(stillRunning());
   }
 
@@ -644,36 +614,6 @@ TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds
     }
   }
   w.moving_ = true;
-}
-
-TEST_F(PostureControllerNode, StaleOdometryStopsTheRobotAndControlRecovers)
-{
-  World& w = *world_;
-  w.placeRobot(0.0, 0.0, 0.0);
-  w.goal_pub_.publish(makeGoal(1.0, -0.5, 0.0));
-  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE) && w.stateGoalIs(1.0, -0.5); },
-                         kReactionTime));
-  const size_t warnings_before = w.logsContaining(rosgraph_msgs::Log::WARN, "commanding zero until it returns");
-  w.publish_odom_ = false;
-  const double stopped_at = w.time_;
-  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ODOM_TIMEOUT); }, kOdomTimeout + kReactionTime));
-  // The world's time is a sum of doubles; a timeout exactly at odom_timeout may read 0.4999999999.
-  constexpr double kTimeEpsilon = 1e-9;  // [s], below the 1 ns resolution of ROS stamps
-  EXPECT_GE(w.time_ - stopped_at, kOdomTimeout - kTimeEpsilon);
-  w.runFor(kReactionTime);
-  EXPECT_EQ(w.wheel_.right, 0.0);
-  EXPECT_EQ(w.wheel_.left, 0.0);
-  EXPECT_TRUE(contains(w.state_.message, "odom")) << w.state_.message;
-  w.runFor(1.0);  // still stale: still one warning only
-  EXPECT_TRUE(w.stateIs(ControllerState::ODOM_TIMEOUT));
-  EXPECT_EQ(w.logsContaining(rosgraph_msgs::Log::WARN, "commanding zero until it returns"), warnings_before + 1);
-
-  w.publish_odom_ = true;
-  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE); }, kReactionTime));
-  w.runFor(kReactionTime);
-  EXPECT_NE(w.wheel_.right, 0.0);
-  EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::INFO, "is back") >= 1; }, kReactionTime));
-  ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::REACHED); }, kReachDeadline));
 }
 
 TEST_F(PostureControllerNode, GainsAndTolerancesAreReconfigurableAndInvalidValuesRefused)

@@ -1,0 +1,422 @@
+// The controller core without ROS: goal lifecycle, status of each tick, quiet when idle, stale
+// odometry, the lockstep tick grid and jumps of time, on a kinematic robot integrated here.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "diffbot_control/controller_core.h"
+
+namespace diffbot_control
+{
+namespace
+{
+
+constexpr int64_t kNsPerSecond = 1000000000;
+constexpr char kOdomTopic[] = "/odom";
+/// The paper's point A [m]: reached reversing first (seed, III.A).
+constexpr double kPointAX = -0.1;
+constexpr double kPointAY = 0.1;
+/// Enough ticks for any of the paper's points at 50 Hz (they take under 6 s) [-].
+constexpr int kMaxTicks = 1000;
+/// A time well after the start of the clock, so that nothing is at zero [ns].
+constexpr int64_t kStartNs = 10 * kNsPerSecond;
+
+ControllerParams defaultParams(bool lockstep = false)
+{
+  ControllerParams params;  // the shipped values (test_defaults checks them against the YAML)
+  params.lockstep = lockstep;
+  return params;
+}
+
+/// A robot that moves exactly as commanded (unicycle, one control period per tick), sending its
+/// odometry to the core at every tick.
+class KinematicRobot
+{
+public:
+  explicit KinematicRobot(ControllerCore& core) : core_(core), period_ns_(core.grid().period_ns) {}
+
+  /// Sends the odometry of the pose at `now_ns`.
+  OdometryUpdate sendOdometry(int64_t now_ns)
+  {
+    OdometrySample sample;
+    sample.stamp_ns = now_ns;
+    sample.received_ns = now_ns;
+    sample.pose = pose_;
+    sample.velocity = velocity_;
+    return core_.addOdometry(sample);
+  }
+
+  /// Moves on with the command of a tick (zero when none was sent: the base holds the last one, and
+  /// every command after a drive is a zero).
+  void apply(const TickResult& result)
+  {
+    if (result.send_command)
+    {
+      velocity_ = result.command.body;
+    }
+    const double dt = static_cast<double>(period_ns_) * 1e-9;
+    pose_.x += velocity_.v * std::cos(pose_.yaw) * dt;
+    pose_.y += velocity_.v * std::sin(pose_.yaw) * dt;
+    pose_.yaw += velocity_.omega * dt;
+  }
+
+  /// Odometry, tick, motion: one control period.
+  TickResult step(int64_t now_ns)
+  {
+    sendOdometry(now_ns);
+    const TickResult result = core_.tick(now_ns);
+    apply(result);
+    return result;
+  }
+
+  Pose2D pose_;
+  BodyVelocity velocity_;
+
+private:
+  ControllerCore& core_;
+  int64_t period_ns_;
+};
+
+class ControllerCoreTest : public ::testing::Test
+{
+protected:
+  ControllerCore core_{ defaultParams(), kOdomTopic };
+  KinematicRobot robot_{ core_ };
+  int64_t period_ = core_.grid().period_ns;
+
+  int64_t tickNs(int k) const { return kStartNs + k * period_; }
+};
+
+TEST(TickGrid, FloorNextAndTheTolerance)
+{
+  const TickGrid grid{ 20000000 };  // 50 Hz
+  EXPECT_EQ(grid.floor(1019999999), 1000000000);
+  EXPECT_EQ(grid.next(1000000000), 1020000000);
+  EXPECT_EQ(grid.next(1019999999), 1020000000);
+  EXPECT_TRUE(grid.contains(1020000000));
+  EXPECT_TRUE(grid.contains(1020000000 + kTickToleranceNs));
+  EXPECT_TRUE(grid.contains(1020000000 - kTickToleranceNs));
+  EXPECT_FALSE(grid.contains(1020000000 + kTickToleranceNs + 1));
+  EXPECT_FALSE(grid.contains(1010000000));
+}
+
+TEST(NsToSeconds, WholeSecondsPlusNanosecondsAsRosDurationDoes)
+{
+  EXPECT_EQ(nsToSeconds(1500000000), 1.5);
+  EXPECT_EQ(nsToSeconds(0), 0.0);
+  // ros::Duration(-1 ns) is sec -1, nsec 999999999.
+  EXPECT_EQ(nsToSeconds(-1), -1.0 + 1e-9 * 999999999.0);
+  EXPECT_EQ(nsToSeconds(3 * kNsPerSecond + 7), 3.0 + 1e-9 * 7.0);
+}
+
+TEST_F(ControllerCoreTest, NothingIsCommandedBeforeTheFirstOdometryNorWhileIdle)
+{
+  const TickResult before = core_.tick(tickNs(0));
+  EXPECT_EQ(before.status, ControlStatus::kOdomTimeout);
+  EXPECT_EQ(before.message, "waiting for the first odometry on /odom");
+  EXPECT_FALSE(before.send_command);
+  EXPECT_FALSE(core_.haveOdometry());
+  for (int k = 1; k < 5; ++k)
+  {
+    const TickResult idle = robot_.step(tickNs(k));
+    EXPECT_EQ(idle.status, ControlStatus::kIdle);
+    EXPECT_EQ(idle.message, "no goal");
+    EXPECT_FALSE(idle.send_command) << "tick " << k;
+    EXPECT_FALSE(idle.has_goal);
+  }
+  EXPECT_FALSE(core_.commandsDue());
+}
+
+TEST_F(ControllerCoreTest, PaperPointAIsReachedReversingFirstThenOneZeroThenQuiet)
+{
+  robot_.step(tickNs(0));
+  EXPECT_FALSE(core_.setGoal(7, { kPointAX, kPointAY, 0.0 }, tickNs(0) + period_ / 2));
+  ASSERT_TRUE(core_.isActive(7));
+
+  const TickResult first = robot_.step(tickNs(1));
+  EXPECT_EQ(first.status, ControlStatus::kActive);
+  EXPECT_TRUE(first.send_command);
+  EXPECT_TRUE(first.drive_started);
+  EXPECT_TRUE(first.feedback_due);
+  EXPECT_LT(first.command.body.v, 0.0) << "the paper: for A the robot reverses first";
+  EXPECT_EQ(first.goal_start_ns, tickNs(1)) << "time counts from the first tick that drives the goal";
+  EXPECT_TRUE(core_.commandsDue());
+
+  int reached_at = -1;
+  for (int k = 2; k < kMaxTicks && reached_at < 0; ++k)
+  {
+    const TickResult result = robot_.step(tickNs(k));
+    if (result.status == ControlStatus::kActive)
+    {
+      EXPECT_TRUE(result.send_command);
+      EXPECT_FALSE(result.drive_started);
+      EXPECT_TRUE(result.ended.empty());
+      continue;
+    }
+    ASSERT_EQ(result.status, ControlStatus::kReached) << "tick " << k;
+    reached_at = k;
+    ASSERT_EQ(result.ended.size(), 1u);
+    const GoalEnd& end = result.ended.front();
+    EXPECT_EQ(end.id, 7u);
+    EXPECT_EQ(end.outcome, GoalOutcome::kSucceeded);
+    EXPECT_TRUE(end.measured);
+    EXPECT_LT(end.position_error, core_.params().xy_tolerance);
+    EXPECT_LT(std::abs(end.yaw_error), core_.params().yaw_tolerance);
+    EXPECT_EQ(end.elapsed, nsToSeconds(tickNs(k) - tickNs(1)));
+    EXPECT_TRUE(result.send_command) << "one zero ends the drive";
+    EXPECT_EQ(result.command.body.v, 0.0);
+    EXPECT_EQ(result.command.wheels.right, 0.0);
+    EXPECT_FALSE(result.feedback_due);
+  }
+  ASSERT_GT(reached_at, 0) << "A not reached in " << kMaxTicks << " ticks";
+  for (int k = reached_at + 1; k < reached_at + 10; ++k)
+  {
+    const TickResult held = robot_.step(tickNs(k));
+    EXPECT_EQ(held.status, ControlStatus::kReached);
+    EXPECT_EQ(held.message, "goal reached: holding");
+    EXPECT_FALSE(held.send_command) << "quiet after the one zero";
+    EXPECT_TRUE(held.ended.empty()) << "reached is reported once";
+    EXPECT_TRUE(held.has_goal);
+  }
+  EXPECT_FALSE(core_.commandsDue());
+}
+
+TEST_F(ControllerCoreTest, NewGoalPreemptsTheDrivenOneButNotAReachedOne)
+{
+  robot_.step(tickNs(0));
+  core_.setGoal(1, { 0.1, 0.1, 0.0 }, tickNs(0));
+  robot_.step(tickNs(1));
+  robot_.step(tickNs(2));
+  const std::optional<GoalEnd> preempted = core_.setGoal(2, { 0.1, -0.1, 0.0 }, tickNs(2) + period_ / 2);
+  ASSERT_TRUE(preempted);
+  EXPECT_EQ(preempted->id, 1u);
+  EXPECT_EQ(preempted->outcome, GoalOutcome::kCanceled);
+  EXPECT_EQ(preempted->text, "preempted by a new goal");
+  EXPECT_TRUE(preempted->measured);
+  EXPECT_GT(preempted->position_error, 0.0);
+  EXPECT_EQ(preempted->elapsed, nsToSeconds(tickNs(2) + period_ / 2 - tickNs(1)));
+  EXPECT_TRUE(core_.isActive(2));
+  EXPECT_FALSE(core_.isActive(1));
+  const TickResult next = robot_.step(tickNs(3));
+  EXPECT_EQ(next.goal_id, 2u);
+  EXPECT_EQ(next.goal_start_ns, tickNs(3));
+
+  int k = 4;
+  while (robot_.step(tickNs(k)).status != ControlStatus::kReached && k < kMaxTicks)
+  {
+    ++k;
+  }
+  ASSERT_LT(k, kMaxTicks);
+  EXPECT_FALSE(core_.setGoal(3, { 0.0, 0.0, 0.0 }, tickNs(k))) << "a reached goal ended already";
+}
+
+TEST_F(ControllerCoreTest, CancelEndsTheDrivenGoalWithOneZeroThenQuiet)
+{
+  robot_.step(tickNs(0));
+  core_.setGoal(4, { 0.1, 0.1, 0.0 }, tickNs(0));
+  robot_.step(tickNs(1));
+  EXPECT_FALSE(core_.cancel(5, tickNs(1))) << "not the active goal";
+  const std::optional<GoalEnd> end = core_.cancel(4, tickNs(1) + period_ / 4);
+  ASSERT_TRUE(end);
+  EXPECT_EQ(end->outcome, GoalOutcome::kCanceled);
+  EXPECT_EQ(end->text, "canceled by the client");
+  EXPECT_EQ(end->elapsed, nsToSeconds(period_ / 4));
+  EXPECT_FALSE(core_.activeGoal());
+
+  const TickResult stop = robot_.step(tickNs(2));
+  EXPECT_EQ(stop.status, ControlStatus::kIdle);
+  EXPECT_TRUE(stop.send_command);
+  EXPECT_EQ(stop.command.body.v, 0.0);
+  EXPECT_EQ(stop.command.body.omega, 0.0);
+  EXPECT_FALSE(robot_.step(tickNs(3)).send_command);
+  EXPECT_FALSE(core_.cancel(4, tickNs(3))) << "canceled once";
+}
+
+TEST_F(ControllerCoreTest, StaleOdometryCommandsOneZeroWarnsOnceAndControlRecovers)
+{
+  robot_.step(tickNs(0));
+  core_.setGoal(1, { -0.1, -0.1, 0.0 }, tickNs(0));
+  robot_.step(tickNs(1));
+  // The odometry stops; the ticks go on.
+  const int timeout_ticks = static_cast<int>(std::ceil(core_.params().odom_timeout * 1e9 / period_));
+  int stale_at = -1;
+  int warnings = 0;
+  int commands = 0;
+  for (int k = 2; k < 2 + 3 * timeout_ticks; ++k)
+  {
+    const TickResult result = core_.tick(tickNs(k));
+    if (result.status != ControlStatus::kOdomTimeout)
+    {
+      EXPECT_EQ(result.status, ControlStatus::kActive);
+      continue;
+    }
+    if (stale_at < 0)
+    {
+      stale_at = k;
+      EXPECT_NE(result.message.find("s old (odom_timeout 0.5 s): commanding zero until it returns"), std::string::npos)
+          << result.message;
+      EXPECT_EQ(result.command.body.v, 0.0);
+    }
+    warnings += static_cast<int>(result.log.size());
+    commands += result.send_command ? 1 : 0;
+  }
+  EXPECT_EQ(stale_at, 1 + timeout_ticks + 1) << "stale once older than odom_timeout";
+  EXPECT_EQ(warnings, 1);
+  EXPECT_EQ(commands, 1) << "one zero, then quiet";
+  ASSERT_EQ(core_.lastResult()->status, ControlStatus::kOdomTimeout);
+
+  const int back = 2 + 3 * timeout_ticks;
+  const TickResult resumed = robot_.step(tickNs(back));
+  EXPECT_EQ(resumed.status, ControlStatus::kActive);
+  ASSERT_EQ(resumed.log.size(), 1u);
+  EXPECT_EQ(resumed.log.front().level, LogLevel::kInfo);
+  EXPECT_EQ(resumed.log.front().text, "odometry on /odom is back: control resumes");
+  EXPECT_TRUE(resumed.drive_started);
+}
+
+TEST_F(ControllerCoreTest, OdometryAgesFromItsStampWhenTheClockLagsBehindIt)
+{
+  OdometrySample sample;
+  sample.stamp_ns = tickNs(100);
+  sample.received_ns = tickNs(0);  // the clock is 2 s behind the odometry's stamp
+  core_.addOdometry(sample);
+  EXPECT_EQ(core_.odometryReceivedNs(), tickNs(100));
+  EXPECT_EQ(core_.tick(tickNs(100)).status, ControlStatus::kIdle);
+  sample.received_ns = 0;  // a clock that has not started
+  core_.addOdometry(sample);
+  EXPECT_EQ(core_.odometryReceivedNs(), tickNs(100));
+}
+
+TEST_F(ControllerCoreTest, NonFiniteVelocitiesOfTheOdometryAreTakenAsZero)
+{
+  OdometrySample sample;
+  sample.stamp_ns = tickNs(0);
+  sample.received_ns = tickNs(0);
+  sample.velocity = { std::nan(""), INFINITY };
+  core_.addOdometry(sample);
+  // Already at the goal: with the velocities taken as 0 the goal is reached at once.
+  core_.setGoal(1, { 0.0, 0.0, 0.0 }, tickNs(0));
+  const TickResult result = core_.tick(tickNs(1));
+  EXPECT_EQ(result.status, ControlStatus::kReached);
+}
+
+TEST_F(ControllerCoreTest, TuningIsValidatedAndTheOldValuesStayOnError)
+{
+  const ControllerParams before = core_.params();
+  const std::string error = core_.setTuning({ -1.0, 6.0, 2.0 }, 0.005, 0.02, 6.0);
+  EXPECT_NE(error.find("K1"), std::string::npos) << error;
+  EXPECT_NE(error.find("-1"), std::string::npos) << error;
+  EXPECT_EQ(core_.params().gains.k1, before.gains.k1);
+
+  robot_.step(tickNs(0));
+  core_.setGoal(1, { 0.1, 0.1, 0.0 }, tickNs(0));
+  const double v_before = core_.tick(tickNs(1)).command.body.v;
+  EXPECT_EQ(core_.setTuning({ 2.0 * before.gains.k1, before.gains.k2, before.gains.k3 }, 0.01, 0.03, 5.0), "");
+  EXPECT_EQ(core_.params().xy_tolerance, 0.01);
+  EXPECT_EQ(core_.params().yaw_tolerance, 0.03);
+  EXPECT_EQ(core_.params().limits.max_wheel_speed, 5.0);
+  const TickResult after = core_.tick(tickNs(2));
+  EXPECT_NE(after.command.body.v, v_before) << "the law runs with the new K1";
+}
+
+TEST_F(ControllerCoreTest, NonFiniteCommandIsReplacedByZero)
+{
+  // v = K1 rho is finite (1e307 m/s), but v / r overflows to inf and the limit's scale 0 times inf
+  // is NaN: the wheel speeds are not finite.
+  ASSERT_EQ(core_.setTuning({ 1e304, 6.0, 2.0 }, 0.005, 0.02, 6.0), "");
+  robot_.step(tickNs(0));
+  core_.setGoal(1, { 1000.0, 0.0, 0.0 }, tickNs(0));
+  const TickResult result = core_.tick(tickNs(1));
+  EXPECT_TRUE(result.command_replaced);
+  EXPECT_TRUE(result.send_command);
+  EXPECT_EQ(result.command.body.v, 0.0);
+  EXPECT_EQ(result.command.wheels.left, 0.0);
+}
+
+class LockstepCoreTest : public ::testing::Test
+{
+protected:
+  ControllerCore lockstep_{ defaultParams(true), kOdomTopic };
+  KinematicRobot robot_{ lockstep_ };
+  int64_t period_ = lockstep_.grid().period_ns;
+
+  int64_t tickNs(int k) const { return kStartNs + k * period_; }
+};
+
+TEST_F(LockstepCoreTest, OdometryOnTheGridDrivesEachTickOnceAndIdleTicksCommand)
+{
+  EXPECT_TRUE(robot_.sendOdometry(tickNs(0)).tick_due);
+  const TickResult idle = lockstep_.tick(tickNs(0));
+  EXPECT_EQ(idle.status, ControlStatus::kIdle);
+  EXPECT_TRUE(idle.send_command) << "lockstep: a command at every tick";
+  EXPECT_TRUE(lockstep_.commandsDue());
+  EXPECT_FALSE(robot_.sendOdometry(tickNs(0)).tick_due) << "the same tick twice";
+  EXPECT_FALSE(robot_.sendOdometry(tickNs(0) + period_ / 2).tick_due) << "between ticks";
+  EXPECT_TRUE(robot_.sendOdometry(tickNs(1) + kTickToleranceNs).tick_due) << "within the tolerance";
+  EXPECT_FALSE(robot_.sendOdometry(tickNs(1) + 2 * kTickToleranceNs).tick_due);
+}
+
+TEST_F(LockstepCoreTest, ClockReportsMissingOrLateOdometryWithoutTakingTheTick)
+{
+  const std::optional<TickResult> none_yet = lockstep_.lockstepClockTick(tickNs(0));
+  ASSERT_TRUE(none_yet);
+  EXPECT_EQ(none_yet->status, ControlStatus::kOdomTimeout);
+  EXPECT_FALSE(none_yet->send_command);
+  EXPECT_TRUE(none_yet->log.empty()) << "no warning before any odometry came";
+  EXPECT_NE(none_yet->message.find("no odometry yet on /odom"), std::string::npos);
+
+  ASSERT_TRUE(robot_.sendOdometry(tickNs(1)).tick_due);
+  lockstep_.tick(tickNs(1));
+  EXPECT_FALSE(lockstep_.lockstepClockTick(tickNs(2))) << "odometry a tick behind the clock is in time";
+
+  const int late = 1 + static_cast<int>(std::ceil(lockstep_.params().odom_timeout * 1e9 / period_)) + 1;
+  const std::optional<TickResult> report = lockstep_.lockstepClockTick(tickNs(late));
+  ASSERT_TRUE(report);
+  EXPECT_EQ(report->status, ControlStatus::kOdomTimeout);
+  EXPECT_FALSE(report->send_command);
+  EXPECT_FALSE(report->has_goal);
+  ASSERT_EQ(report->log.size(), 1u);
+  EXPECT_EQ(report->log.front().level, LogLevel::kWarn);
+  EXPECT_NE(report->message.find("behind the clock"), std::string::npos) << report->message;
+  ASSERT_TRUE(lockstep_.lockstepClockTick(tickNs(late + 1)));
+  EXPECT_TRUE(lockstep_.lockstepClockTick(tickNs(late + 1))->log.empty()) << "warned once";
+
+  // The odometry of the next tick still drives it: the clock took no tick.
+  EXPECT_TRUE(robot_.sendOdometry(tickNs(2)).tick_due);
+  EXPECT_EQ(lockstep_.tick(tickNs(2)).status, ControlStatus::kIdle);
+}
+
+TEST_F(LockstepCoreTest, TimeJumpingBackRestartsTheTicksOnTheNewTimeline)
+{
+  const int64_t far = 100 * kNsPerSecond;
+  ASSERT_TRUE(robot_.sendOdometry(far).tick_due);
+  lockstep_.tick(far);
+  const OdometryUpdate small_step_back = robot_.sendOdometry(far - period_);
+  EXPECT_FALSE(small_step_back.time_jumped_back) << "one period back is not a jump";
+  const OdometryUpdate jump = robot_.sendOdometry(kNsPerSecond);
+  EXPECT_TRUE(jump.time_jumped_back);
+  ASSERT_EQ(jump.log.size(), 1u);
+  EXPECT_EQ(jump.log.front().text, "time jumped back from 99.980 s to 1.000 s: restarting the control ticks");
+  EXPECT_TRUE(jump.tick_due) << "the first tick of the new timeline";
+}
+
+TEST(ControllerCoreClock, OutsideLockstepTheClockTicksAndLockstepClockTickIsNothing)
+{
+  ControllerCore core(defaultParams(false), kOdomTopic);
+  EXPECT_FALSE(core.lockstepClockTick(kStartNs));
+  OdometrySample sample;
+  sample.stamp_ns = kStartNs;
+  EXPECT_FALSE(core.addOdometry(sample).tick_due) << "outside lockstep the timer drives the ticks";
+}
+
+}  // namespace
+}  // namespace diffbot_control
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
