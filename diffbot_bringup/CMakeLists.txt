@@ -63,6 +63,19 @@ install(TARGETS scenario_runner
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
+# Excitation for the identification (issue 12, launch/excite.launch, docs/IDENTIFY.md).
+# ROS-free: the robot file and the excitation profile (include/diffbot_bringup/excitation.h).
+add_library(${PROJECT_NAME}_excitation STATIC src/excitation.cpp)
+target_link_libraries(${PROJECT_NAME}_excitation ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_excitation ${catkin_EXPORTED_TARGETS})
+# The driver node: the profile in lockstep with the simulator, or paced on a real robot in a box.
+add_executable(excite_driver src/excite_driver.cpp src/excite_driver_node.cpp)
+target_link_libraries(excite_driver ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
+add_dependencies(excite_driver ${catkin_EXPORTED_TARGETS})
+install(TARGETS excite_driver
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+
 # Visualisation nodes.
 # path_publisher: odom -> nav_msgs/Path for rviz (src/path_publisher.h)
 add_executable(path_publisher src/path_publisher.cpp src/path_publisher_node.cpp)
@@ -144,6 +157,21 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(lockstep_stall_test ${catkin_LIBRARIES})
   add_dependencies(lockstep_stall_test scenario_runner ${catkin_EXPORTED_TARGETS})
   add_rostest(test/lockstep_stall_startup.test DEPENDENCIES lockstep_stall_test)
+
+  # Excitation tests.
+  # ROS-free: the robot files, the profile's signs, saturation (diffbot_sim_core run over it), box.
+  catkin_add_gtest(excitation_test test/excitation_test.cpp)
+  if(TARGET excitation_test)
+    target_link_libraries(excitation_test ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
+    target_compile_definitions(excitation_test PRIVATE DIFFBOT_BRINGUP_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  endif()
+  # excite.launch for config/robots/com_ahead.yaml with its own master: driver exit 0, bag closed,
+  # every tick's wheel_cmd, odom and joint_states without a gap, efforts at r F_max both ways.
+  find_package(rosbag_storage REQUIRED)
+  add_rostest_gtest(excite_launch_test test/excite_launch.test test/excite_launch_test.cpp)
+  target_include_directories(excite_launch_test PRIVATE ${rosbag_storage_INCLUDE_DIRS})
+  target_link_libraries(excite_launch_test ${PROJECT_NAME}_excitation ${rosbag_storage_LIBRARIES} ${catkin_LIBRARIES})
+  add_dependencies(excite_launch_test excite_driver ${catkin_EXPORTED_TARGETS})
 
   # Reliability tests.
   # The controller alone, the test as its simulator: odometry stops and returns; the controller's

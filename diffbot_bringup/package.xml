@@ -40,5 +40,6 @@
   <test_depend>gtest</test_depend>
   <test_depend>urdf</test_depend>
   <test_depend>move_base_msgs</test_depend>
+  <test_depend>rosbag_storage</test_depend>
   <test_depend>rostopic</test_depend>
 </package>

@@ -1,0 +1,42 @@
+# diffbot: a robot that differs from the default (config/diffbot.yaml) for the excitation and
+# identification tests (issue 12, docs/IDENTIFY.md): stronger motors: a stiffer wheel loop and a higher traction limit.
+# Every key of config/diffbot.yaml; the values marked CHANGED differ from it, the others and their
+# comments are the default robot's.
+
+# ---- physical model (paper section II) ----------------------------------------------
+wheel_radius: 0.033          # r [m]: TurtleBot3 Burger wheel (66 mm tyre)
+wheel_separation: 0.160      # L [m]: TurtleBot3 Burger track width
+chassis_mass: 0.85           # m_c [kg]: chassis, boards, battery (Burger ~1 kg total minus wheels)
+wheel_mass: 0.075            # m_w [kg]: one wheel (~18 g) with its servo motor (~57 g, Dynamixel XL430)
+# J_c [kg m^2]: chassis as a solid box 0.138 m x 0.178 m about its vertical axis,
+#   m_c (a^2 + b^2) / 12 = 0.85 (0.138^2 + 0.178^2) / 12
+chassis_inertia: 0.003593
+# J_w [kg m^2]: wheel with motor about the wheel axis: tyre as a solid disc
+#   (0.018 kg, r = 0.033 m: 0.5 m r^2 = 9.8e-6) plus the motor's rotor reflected
+#   through its gearbox (rotor ~1e-7 kg m^2 x ratio 30^2 = 9e-5)
+wheel_inertia: 1.0e-4
+# J_m [kg m^2]: wheel with motor about a wheel diameter: a cylinder of m_w,
+#   radius 0.02 m, length 0.05 m: m_w (r^2 / 4 + h^2 / 12) = 0.075 (1e-4 + 2.083e-4)
+wheel_inertia_diameter: 2.31e-5
+# d [m]: centre of mass of the chassis ahead of the wheel axle midpoint P, along +x of
+#   base_link (battery over the caster, behind the axle, gives a negative value)
+com_offset: -0.02
+# K_in [N s/rad]: internal wheel-velocity loop gain (eq 16). With the effective mass
+#   m + 2 J_w / r^2 = 1.18 kg it gives a linear time constant (m + 2J_w/r^2) r / (2 K_in)
+#   of about 10 ms before saturation.
+wheel_loop_gain: 4.0   # CHANGED: K_in [N s/rad]: twice the default loop gain
+# F_max [N]: traction force of one wheel at saturation. Motor continuous torque
+#   ~0.05 N m at the wheel: 0.05 / 0.033 = 1.5 N (below the friction limit
+#   mu m g / 3 ~ 2.6 N per wheel). Maximum acceleration 2 F_max / m = 3.0 m/s^2
+#   (2 F_max / (m + 2 J_w / r^2) = 2.53 m/s^2 once the wheels' own inertia is counted).
+max_traction_force: 2.5   # CHANGED: F_max [N]: 5/3 of the default, 2 F_max / (m + 2 J_w / r^2) = 4.2 m/s^2
+
+# ---- velocity limits of this robot, for the posture controller ------------------------------
+# (its gains, tolerances and timing: diffbot_control/config/posture_controller.yaml, loaded first)
+max_wheel_speed: 6.0         # largest commanded wheel speed [rad/s] (XL430 no-load ~6.4 rad/s)
+
+# ---- simulator ------------------------------------------------------------------------
+physics_rate: 1000.0         # integration steps per simulated second (RK4) [Hz]
+odom_rate: 100.0             # odom, TF, joint_states and /clock publication rate [Hz]
+command_timeout: 0.5         # watchdog: references drop to zero after this [s, sim time]
+realtime_factor: 1.0         # simulated s per wall s; 0 = as fast as possible

@@ -1,0 +1,336 @@
+#include "excite_driver.h"
+
+#include <diffbot_msgs/WheelVelocities.h>
+#include <diffbot_msgs/param_reader.h>
+#include <geometry_msgs/Twist.h>
+
+#include <boost/make_shared.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace diffbot_bringup
+{
+namespace
+{
+constexpr uint32_t kQueueSize = 100;          ///< publisher and subscriber queues [messages]
+constexpr double kWatchPeriod = 0.01;         ///< start, signal and drain checks [s, wall]
+constexpr double kWarnPeriod = 2.0;           ///< throttle of the waiting messages [s]
+constexpr int64_t kTickToleranceNs = 1000;    ///< a stamp this close to a multiple of the period is a tick [ns]
+constexpr double kNanosecondsPerSecond = 1.0e9;
+using diffbot_msgs::planar::PoseCheck;
+}  // namespace
+
+std::atomic<bool> ExciteDriver::stop_requested_{ false };
+
+ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+  : nh_(nh), private_nh_(private_nh)
+{
+  diffbot_msgs::ParamReader reader(private_nh_);
+  std::string config;
+  reader.readString("config", config, "");
+  reader.readBool("lockstep", lockstep_, true);
+  std::string output;
+  reader.readString("output", output, "wheel_cmd");
+  ExcitationOptions options;
+  reader.readDouble("box", options.box_half_size, 0.0);
+  reader.readDouble("speed_fraction", options.speed_fraction, options.speed_fraction);
+  reader.readDouble("control_rate", control_rate_, control_rate_);
+  reader.readDouble("odom_timeout", odom_timeout_, odom_timeout_);
+  double subscribers = wait_for_subscribers_;
+  reader.readDouble("wait_for_subscribers", subscribers, subscribers);
+  reader.readDouble("settle_time", settle_time_, settle_time_);
+  reader.readDouble("drain_time", drain_time_, drain_time_);
+  if (!reader.ok())
+  {
+    throw std::invalid_argument(reader.error());
+  }
+  auto refuse = [&](const std::string& key, const std::string& why) {
+    throw std::invalid_argument("parameter '" + reader.resolveName(key) + "' " + why);
+  };
+  if (config.empty())
+  {
+    refuse("config", "is missing: the path of the robot file (config/diffbot.yaml)");
+  }
+  if (output != "wheel_cmd" && output != "cmd_vel")
+  {
+    refuse("output", "= '" + output + "' is invalid: it must be 'wheel_cmd' or 'cmd_vel'");
+  }
+  cmd_vel_ = output == "cmd_vel";
+  if (cmd_vel_ && lockstep_)
+  {
+    refuse("output", "= 'cmd_vel' cannot be combined with lockstep: the simulator waits for stamped wheel_cmd");
+  }
+  if (!(control_rate_ > 0.0))
+  {
+    refuse("control_rate", "= " + std::to_string(control_rate_) + " must be > 0");
+  }
+  if (!(odom_timeout_ > 0.0) || !(settle_time_ >= 0.0) || !(drain_time_ >= 0.0))
+  {
+    refuse("odom_timeout", "must be > 0, and settle_time and drain_time >= 0");
+  }
+  if (!(subscribers >= 0.0) || subscribers != std::floor(subscribers))
+  {
+    refuse("wait_for_subscribers", "= " + std::to_string(subscribers) + " must be a whole number >= 0");
+  }
+  if (!lockstep_ && !(options.box_half_size > 0.0))
+  {
+    refuse("box", "must be > 0 without lockstep: a real robot is driven inside a box around its start");
+  }
+  wait_for_subscribers_ = static_cast<int>(subscribers);
+  period_ns_ = std::llround(kNanosecondsPerSecond / control_rate_);
+  options.control_period = static_cast<double>(period_ns_) / kNanosecondsPerSecond;
+
+  RobotFile robot;
+  const std::string error = loadRobotFile(config, robot);
+  if (!error.empty())
+  {
+    throw std::invalid_argument(error);
+  }
+  profile_ = std::make_unique<ExcitationProfile>(robot, options);  // throws naming the problem
+
+  if (cmd_vel_)
+  {
+    command_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", kQueueSize);
+  }
+  else
+  {
+    command_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kQueueSize);
+  }
+  // tcpNoDelay: in lockstep the simulator waits for the answer to every tick's odometry.
+  odom_sub_ = nh_.subscribe("odom", kQueueSize, &ExciteDriver::odomCallback, this, ros::TransportHints().tcpNoDelay());
+  watch_timer_ = nh_.createWallTimer(ros::WallDuration(kWatchPeriod), &ExciteDriver::watchTimer, this);
+  if (!lockstep_)
+  {
+    paced_timer_ = nh_.createTimer(ros::Duration(1.0 / control_rate_), &ExciteDriver::pacedTick, this);
+  }
+  ROS_INFO("excite_driver: %s, %.2f s of excitation (%zu segments): linear steps %.3f rad/s, saturating steps "
+           "%.3f rad/s straight (saturated %.3f s from rest, %.3f s reversed) and %.3f rad/s rotational (%.3f s, "
+           "%.3f s), peak %.3f rad/s; %s; commands on %s%s",
+           config.c_str(), profile_->duration(), profile_->segments().size(), profile_->linearStep(),
+           profile_->straightStep(), profile_->straightSaturatedTime(false), profile_->straightSaturatedTime(true),
+           profile_->rotationStep(), profile_->rotationSaturatedTime(false), profile_->rotationSaturatedTime(true),
+           profile_->peakWheelSpeed(),
+           options.box_half_size > 0.0 ?
+               ("box half-size " + std::to_string(options.box_half_size) + " m (predicted reach " +
+                std::to_string(profile_->kinematicExcursion().halfSize()) + " m)").c_str() :
+               "no box",
+           command_pub_.getTopic().c_str(), lockstep_ ? " in lockstep" : ", paced on the clock");
+}
+
+int ExciteDriver::run()
+{
+  ros::spin();
+  return exit_code_;
+}
+
+bool ExciteDriver::isControlTick(const ros::Time& stamp) const
+{
+  const int64_t ns = static_cast<int64_t>(stamp.toNSec());
+  const int64_t nearest = (ns + period_ns_ / 2) / period_ns_ * period_ns_;
+  return std::abs(ns - nearest) <= kTickToleranceNs;
+}
+
+void ExciteDriver::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
+{
+  const geometry_msgs::Pose& p = msg->pose.pose;
+  const PoseCheck check = diffbot_msgs::planar::checkPlanarPose(
+      { p.position.x, p.position.y, p.position.z, p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w },
+      "odom pose.pose");
+  if (!check.valid)
+  {
+    ROS_WARN_THROTTLE(kWarnPeriod, "excite_driver: ignoring odometry: %s", check.error.c_str());
+    return;
+  }
+  pose_ = check.pose;
+  odom_stamp_ = msg->header.stamp;
+  const ros::Time now = ros::Time::now();
+  odom_arrival_ = now.isZero() ? odom_stamp_ : std::max(now, odom_stamp_);
+  odom_wall_ = ros::WallTime::now();
+  have_odom_ = true;
+  if (!lockstep_ || finishing_)
+  {
+    return;
+  }
+  if (started_ && !insideBox(pose_))
+  {
+    finish(kExciteStopped, "odometry left the box");
+    return;
+  }
+  // Lockstep: the odometry stamped at a tick drives that tick; the simulator waits for its answer.
+  if (started_ && isControlTick(odom_stamp_) && odom_stamp_ > last_tick_)
+  {
+    last_tick_ = odom_stamp_;
+    const int64_t ticks = static_cast<int64_t>(std::llround((odom_stamp_ - start_).toSec() * control_rate_));
+    command(static_cast<double>(ticks) * profile_->options().control_period, odom_stamp_);
+  }
+}
+
+void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
+{
+  const ros::WallTime now = ros::WallTime::now();
+  if (finishing_)
+  {
+    if (!lockstep_)
+    {
+      publish({}, ros::Time::now());  // a base with a cmd_vel timeout keeps getting zero meanwhile
+    }
+    if (now >= finish_at_)
+    {
+      ros::shutdown();
+    }
+    return;
+  }
+  if (stop_requested_)
+  {
+    finish(kExciteInterrupted, "interrupted (SIGINT)");
+    return;
+  }
+  if (!lockstep_ || started_)
+  {
+    return;
+  }
+  std::string waiting;
+  if (command_pub_.getNumSubscribers() < static_cast<uint32_t>(wait_for_subscribers_))
+  {
+    waiting = std::to_string(command_pub_.getNumSubscribers()) + " of " + std::to_string(wait_for_subscribers_) +
+              " subscribers on " + command_pub_.getTopic();
+  }
+  else if (!have_odom_ || !isControlTick(odom_stamp_))
+  {
+    waiting = "odometry stamped at a control tick on " + odom_sub_.getTopic();
+  }
+  else if ((now - odom_wall_).toSec() < settle_time_)
+  {
+    waiting = "the simulator to wait at a tick";
+  }
+  if (!waiting.empty())
+  {
+    if (waiting != waiting_for_)
+    {
+      ROS_INFO("excite_driver: waiting for %s", waiting.c_str());
+      waiting_for_ = waiting;
+    }
+    return;
+  }
+  // The simulator stands at the tick of the latest odometry, waiting for this node's command. It
+  // gets zero, and the profile starts at the next tick: what the simulator publishes from now on
+  // (joint_states too, which is not latched) goes to a recorder that is connected by now.
+  started_ = true;
+  start_ = odom_stamp_ + ros::Duration(profile_->options().control_period);
+  centre_ = pose_;
+  last_tick_ = odom_stamp_;
+  ROS_INFO("excite_driver: the simulator waits at %.3f s (sim time); the excitation starts at %.3f s",
+           odom_stamp_.toSec(), start_.toSec());
+  publish({}, odom_stamp_);
+}
+
+void ExciteDriver::pacedTick(const ros::TimerEvent& /*event*/)
+{
+  if (finishing_)
+  {
+    return;
+  }
+  const ros::Time now = ros::Time::now();
+  const bool fresh = have_odom_ && (now - odom_arrival_).toSec() <= odom_timeout_;
+  if (!started_)
+  {
+    if (!fresh || command_pub_.getNumSubscribers() < static_cast<uint32_t>(wait_for_subscribers_))
+    {
+      ROS_INFO_THROTTLE(kWarnPeriod, "excite_driver: waiting for fresh odometry on %s and %d subscriber(s) on %s",
+                        odom_sub_.getTopic().c_str(), wait_for_subscribers_, command_pub_.getTopic().c_str());
+      return;
+    }
+    started_ = true;
+    start_ = now;
+    centre_ = pose_;
+    ROS_INFO("excite_driver: start at %.3f s from (x %.3f m, y %.3f m, yaw %.3f rad)", now.toSec(), centre_.x,
+             centre_.y, centre_.yaw);
+  }
+  if (!fresh)
+  {
+    std::ostringstream why;
+    why << "odometry on " << odom_sub_.getTopic() << " is " << (now - odom_arrival_).toSec()
+        << " s old (odom_timeout " << odom_timeout_ << " s)";
+    finish(kExciteStopped, why.str());
+    return;
+  }
+  if (!insideBox(pose_))
+  {
+    finish(kExciteStopped, "odometry left the box");
+    return;
+  }
+  command((now - start_).toSec(), now);
+}
+
+void ExciteDriver::command(double t, const ros::Time& stamp)
+{
+  if (t >= profile_->duration())
+  {
+    finish(kExciteDone, "excitation done");  // commands zero, stamped with this tick
+    return;
+  }
+  publish(profile_->at(t), stamp);
+}
+
+void ExciteDriver::publish(const WheelSpeeds& wheels, const ros::Time& stamp)
+{
+  if (cmd_vel_)
+  {
+    const RobotFile& robot = profile_->robot();
+    const diffbot_msgs::planar::BodyVelocity body = diffbot_msgs::planar::bodyFromWheelSpeeds(
+        wheels, robot.params.wheel_radius, robot.params.wheel_separation);
+    auto msg = boost::make_shared<geometry_msgs::Twist>();
+    msg->linear.x = body.v;
+    msg->angular.z = body.omega;
+    command_pub_.publish(msg);
+    return;
+  }
+  auto msg = boost::make_shared<diffbot_msgs::WheelVelocities>();
+  msg->header.stamp = stamp;
+  msg->header.frame_id = "base_link";
+  msg->right = wheels.right;
+  msg->left = wheels.left;
+  command_pub_.publish(msg);
+}
+
+bool ExciteDriver::insideBox(const diffbot_msgs::planar::Pose2D& pose) const
+{
+  const double half = profile_->options().box_half_size;
+  if (half <= 0.0)
+  {
+    return true;
+  }
+  // The pose in the start pose's frame.
+  const double dx = pose.x - centre_.x;
+  const double dy = pose.y - centre_.y;
+  const double c = std::cos(centre_.yaw);
+  const double s = std::sin(centre_.yaw);
+  return std::abs(c * dx + s * dy) <= half && std::abs(-s * dx + c * dy) <= half;
+}
+
+void ExciteDriver::finish(int code, const std::string& why)
+{
+  if (finishing_)
+  {
+    return;
+  }
+  publish({}, lockstep_ ? last_tick_ : ros::Time::now());
+  finishing_ = true;
+  exit_code_ = code;
+  finish_at_ = ros::WallTime::now() + ros::WallDuration(drain_time_);
+  if (code == kExciteDone)
+  {
+    ROS_INFO("excite_driver: %s after %.3f s; zero commanded, exiting", why.c_str(),
+             ((lockstep_ ? last_tick_ : ros::Time::now()) - start_).toSec());
+  }
+  else
+  {
+    const ros::Time now = lockstep_ ? last_tick_ : ros::Time::now();
+    ROS_ERROR("excite_driver: stopped at %.3f s of %.3f s: %s; zero commanded (pose x %.3f m, y %.3f m)",
+              started_ ? (now - start_).toSec() : 0.0, profile_->duration(), why.c_str(), pose_.x, pose_.y);
+  }
+}
+
+}  // namespace diffbot_bringup

@@ -1,0 +1,109 @@
+#pragma once
+
+#include <diffbot_msgs/planar.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "diffbot_bringup/excitation.h"
+
+namespace diffbot_bringup
+{
+
+/// \brief Exit codes of excite_driver.
+enum ExciteExit : int
+{
+  kExciteDone = 0,         ///< the whole profile was driven
+  kExciteStopped = 1,      ///< stopped early: odometry left the box or went stale
+  kExciteConfigError = 2,  ///< a parameter or the robot file was invalid
+  kExciteInterrupted = 3,  ///< SIGINT before the end
+};
+
+/**
+ * \brief ROS adapter of ExcitationProfile: drives the robot of the namespace through the
+ *        excitation and exits when it is done.
+ *
+ * ~lockstep true (with diffbot_sim in lockstep): answers each odom stamped at a control tick with
+ * the profile's wheel_cmd stamped with that tick, as fast as the simulator runs. It starts once
+ * the simulator waits for it (odometry stamped at a tick and none after it for ~settle_time of
+ * wall time) and ~wait_for_subscribers nodes (the simulator and the recorder) take its commands:
+ * it answers that tick with zero and the profile's t = 0 is the next tick.
+ *
+ * ~lockstep false (a real robot, or a simulator in real time): a timer at ~control_rate on the
+ * node's clock publishes the profile at the time since the start on ~output (wheel_cmd stamped,
+ * or cmd_vel by eq 4). It commands zero and exits at the end, on SIGINT, and when odometry is
+ * older than ~odom_timeout or leaves the box of half-size ~box around the start pose.
+ *
+ * After its last command it waits ~drain_time (wall) before it exits, so that what it and the
+ * robot published reaches a recorder (in lockstep the simulator waits meanwhile).
+ */
+class ExciteDriver
+{
+public:
+  /**
+   * \param nh the robot's namespace (odom, wheel_cmd, cmd_vel)
+   * \param private_nh ~config, ~lockstep, ~output, ~box, ~control_rate, ~speed_fraction,
+   *        ~odom_timeout, ~wait_for_subscribers, ~settle_time, ~drain_time
+   * \throws std::invalid_argument with one line naming the key and value
+   */
+  ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+
+  /// \brief Spins until the profile is done or the node stops. \return an ExciteExit code
+  int run();
+
+  /// \brief Asks the driver to stop (safe from a signal handler).
+  static void requestStop() { stop_requested_ = true; }
+
+private:
+  void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
+  /// Lockstep: starts when the simulator waits; both modes: SIGINT, the drain.
+  void watchTimer(const ros::WallTimerEvent& event);
+  /// Paced: one control period.
+  void pacedTick(const ros::TimerEvent& event);
+  /// Commands the profile at a time since the start, stamped; finishes at the end.
+  void command(double t, const ros::Time& stamp);
+  void publish(const WheelSpeeds& wheels, const ros::Time& stamp);
+  /// True when the pose is inside the box around the start pose (always without a box).
+  bool insideBox(const diffbot_msgs::planar::Pose2D& pose) const;
+  bool isControlTick(const ros::Time& stamp) const;
+  /// Commands zero, logs, and exits with the code after the drain time.
+  void finish(int code, const std::string& why);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle private_nh_;
+  std::unique_ptr<ExcitationProfile> profile_;
+  bool lockstep_ = true;
+  bool cmd_vel_ = false;
+  double control_rate_ = 50.0;    ///< [Hz]
+  double odom_timeout_ = 0.5;     ///< [s, node clock]
+  int wait_for_subscribers_ = 1;  ///< nodes that must take the commands before the start [-]
+  double settle_time_ = 0.5;      ///< [s, wall]
+  double drain_time_ = 0.5;       ///< [s, wall]
+  int64_t period_ns_ = 20000000;  ///< control period [ns]
+
+  ros::Publisher command_pub_;
+  ros::Subscriber odom_sub_;
+  ros::WallTimer watch_timer_;
+  ros::Timer paced_timer_;
+
+  bool have_odom_ = false;
+  diffbot_msgs::planar::Pose2D pose_;  ///< latest odometry pose
+  ros::Time odom_stamp_;               ///< its stamp
+  ros::Time odom_arrival_;             ///< its arrival on the node's clock (never before its stamp)
+  ros::WallTime odom_wall_;            ///< its arrival in wall time
+  bool started_ = false;
+  ros::Time start_;                    ///< stamp of the profile's t = 0
+  diffbot_msgs::planar::Pose2D centre_;  ///< pose at the start: the box's centre and axes
+  ros::Time last_tick_;                ///< lockstep: the last tick answered
+  bool finishing_ = false;
+  ros::WallTime finish_at_;            ///< when the drain ends
+  int exit_code_ = kExciteDone;
+  std::string waiting_for_;            ///< what the start waits for, for the log
+
+  static std::atomic<bool> stop_requested_;
+};
+
+}  // namespace diffbot_bringup
