@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   diffbot_sim
   geometry_msgs
   nav_msgs
+  rosbag_storage
   roscpp
   sensor_msgs
   std_srvs
@@ -34,6 +35,7 @@ catkin_package(CATKIN_DEPENDS
   diffbot_sim
   geometry_msgs
   nav_msgs
+  rosbag_storage
   roscpp
   sensor_msgs
   std_srvs
@@ -68,7 +70,8 @@ install(TARGETS scenario_runner
 add_library(${PROJECT_NAME}_excitation STATIC src/excitation.cpp)
 target_link_libraries(${PROJECT_NAME}_excitation ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_excitation ${catkin_EXPORTED_TARGETS})
-# The driver node: the profile in lockstep with the simulator, or paced on a real robot in a box.
+# The driver node: the profile in lockstep with the simulator, or paced on a real robot in a box;
+# it records the run (rosbag_storage).
 add_executable(excite_driver src/excite_driver.cpp src/excite_driver_node.cpp)
 target_link_libraries(excite_driver ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
 add_dependencies(excite_driver ${catkin_EXPORTED_TARGETS})
@@ -167,10 +170,8 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   # excite.launch for config/robots/com_ahead.yaml with its own master: driver exit 0, bag closed,
   # every tick's wheel_cmd, odom and joint_states without a gap, efforts at r F_max both ways.
-  find_package(rosbag_storage REQUIRED)
   add_rostest_gtest(excite_launch_test test/excite_launch.test test/excite_launch_test.cpp)
-  target_include_directories(excite_launch_test PRIVATE ${rosbag_storage_INCLUDE_DIRS})
-  target_link_libraries(excite_launch_test ${PROJECT_NAME}_excitation ${rosbag_storage_LIBRARIES} ${catkin_LIBRARIES})
+  target_link_libraries(excite_launch_test ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
   add_dependencies(excite_launch_test excite_driver ${catkin_EXPORTED_TARGETS})
 
   # Reliability tests.

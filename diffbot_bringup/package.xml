@@ -14,6 +14,7 @@
   <depend>diffbot_sim</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>rosbag_storage</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
   <depend>std_srvs</depend>
@@ -40,6 +41,5 @@
   <test_depend>gtest</test_depend>
   <test_depend>urdf</test_depend>
   <test_depend>move_base_msgs</test_depend>
-  <test_depend>rosbag_storage</test_depend>
   <test_depend>rostopic</test_depend>
 </package>

@@ -1,13 +1,15 @@
 <?xml version="1.0"?>
 <!-- The excitation run for the identification (docs/IDENTIFY.md): excite_driver drives the robot
      through the excitation of the robot file `config` (small steps, saturating steps, turning while
-     moving, both signs) and rosbag records into `bag`, at the top level:
+     moving, both signs) and records the run into `bag` (rosbag C++ API), at the top level:
        /wheel_cmd (or /cmd_vel with output:=cmd_vel)  the wheel references the driver commands
        /joint_states                                  wheel positions, speeds and efforts
        /odom                                          pose and twist (in base_link)
      sim:=true (default): our simulator with that robot file, in lockstep at full speed; the launch
-     ends when the driver is done (a required node) and roslaunch stops the recorder with SIGINT,
-     which closes the bag. sim:=false: drives whatever robot runs on this master, paced on its
+     ends when the driver is done (a required node). The driver writes <bag>.active and renames it
+     to <bag> once closed: in lockstep it answers a tick only when the tick's odom and joint_states
+     are in, so the bag holds every message of the run (rosbag record, a process of its own, drops
+     messages when the lockstep outruns it). sim:=false: drives whatever robot runs on this master, paced on its
      clock, inside a box of half-size `box` around its start pose (required), and stops it (zero
      command) at the end, on Ctrl-C, and when odometry leaves the box or goes stale.
      Nodes start in the order written: the driver first, so that the simulator (last) waits for
@@ -24,18 +26,16 @@
 
   <node pkg="diffbot_bringup" type="excite_driver" name="excite_driver" output="screen" required="true">
     <param name="config" value="$(arg config)"/>
+    <param name="bag" value="$(arg bag)"/>
     <param name="lockstep" value="$(arg sim)"/>
     <param name="output" value="$(arg output)"/>
     <param name="box" value="$(arg box)" type="double"/>
     <param name="control_rate" value="$(arg control_rate)" type="double"/>
     <param name="speed_fraction" value="$(arg speed_fraction)" type="double"/>
     <param name="odom_timeout" value="$(arg odom_timeout)" type="double"/>
-    <!-- sim: the simulator and the recorder take the commands before the first one -->
-    <param name="wait_for_subscribers" value="$(eval 2 if sim else 1)"/>
+    <!-- the simulator (or the robot's driver) takes the commands before the first one -->
+    <param name="wait_for_subscribers" value="1"/>
   </node>
-
-  <node pkg="rosbag" type="record" name="excite_record" output="screen"
-        args="-O $(arg bag) /$(arg output) /joint_states /odom"/>
 
   <group if="$(arg sim)">
     <include file="$(find diffbot_bringup)/launch/sim.launch">

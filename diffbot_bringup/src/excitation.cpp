@@ -259,7 +259,8 @@ std::string ExcitationProfile::build(double hold_scale, double speed_scale)
   add(Phase::kRest, kLeadIn, 0.0, 0.0);
   // Linear regime: straight and turning steps of both signs, each back to rest.
   const double a = linear_step_;
-  for (const auto& [right, left] : { std::pair{ a, a }, { -a, -a }, { a, -a }, { -a, a } })
+  const std::pair<double, double> linear_steps[] = { { a, a }, { -a, -a }, { a, -a }, { -a, a } };
+  for (const auto& [right, left] : linear_steps)
   {
     add(Phase::kLinear, hold, right, left);
     add(Phase::kRest, hold, 0.0, 0.0);

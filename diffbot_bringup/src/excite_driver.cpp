@@ -6,6 +6,7 @@
 
 #include <boost/make_shared.hpp>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +18,8 @@ namespace
 constexpr uint32_t kQueueSize = 100;          ///< publisher and subscriber queues [messages]
 constexpr double kWatchPeriod = 0.01;         ///< start, signal and drain checks [s, wall]
 constexpr double kWarnPeriod = 2.0;           ///< throttle of the waiting messages [s]
+/// Lockstep: a tick whose joint states have not come after this is answered without them [s, wall].
+constexpr double kJointStatesWait = 1.0;
 constexpr int64_t kTickToleranceNs = 1000;    ///< a stamp this close to a multiple of the period is a tick [ns]
 constexpr double kNanosecondsPerSecond = 1.0e9;
 using diffbot_msgs::planar::PoseCheck;
@@ -30,6 +33,7 @@ ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pri
   diffbot_msgs::ParamReader reader(private_nh_);
   std::string config;
   reader.readString("config", config, "");
+  reader.readString("bag", bag_path_, "");
   reader.readBool("lockstep", lockstep_, true);
   std::string output;
   reader.readString("output", output, "wheel_cmd");
@@ -100,6 +104,19 @@ ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pri
   }
   // tcpNoDelay: in lockstep the simulator waits for the answer to every tick's odometry.
   odom_sub_ = nh_.subscribe("odom", kQueueSize, &ExciteDriver::odomCallback, this, ros::TransportHints().tcpNoDelay());
+  joint_sub_ = nh_.subscribe("joint_states", kQueueSize, &ExciteDriver::jointCallback, this,
+                             ros::TransportHints().tcpNoDelay());
+  if (!bag_path_.empty())
+  {
+    try
+    {
+      bag_.open(bag_path_ + kActiveBagSuffix, rosbag::bagmode::Write);
+    }
+    catch (const rosbag::BagException& e)
+    {
+      refuse("bag", "= '" + bag_path_ + "' cannot be written: " + e.what());
+    }
+  }
   watch_timer_ = nh_.createWallTimer(ros::WallDuration(kWatchPeriod), &ExciteDriver::watchTimer, this);
   if (!lockstep_)
   {
@@ -122,7 +139,48 @@ ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pri
 int ExciteDriver::run()
 {
   ros::spin();
+  if (!finishing_)
+  {
+    exit_code_ = kExciteInterrupted;  // shut down from outside (rosnode kill)
+  }
+  closeBag();
   return exit_code_;
+}
+
+template <class M>
+void ExciteDriver::record(const std::string& topic, const ros::Time& stamp, const M& msg)
+{
+  if (!recording_)
+  {
+    return;
+  }
+  const ros::Time time = std::max(stamp.isZero() ? ros::Time::now() : stamp, ros::TIME_MIN);
+  try
+  {
+    bag_.write(topic, time, msg);
+  }
+  catch (const rosbag::BagException& e)
+  {
+    ROS_ERROR_THROTTLE(kWarnPeriod, "excite_driver: cannot write %s into %s: %s", topic.c_str(), bag_path_.c_str(),
+                       e.what());
+  }
+}
+
+void ExciteDriver::closeBag()
+{
+  recording_ = false;
+  if (!bag_.isOpen())
+  {
+    return;
+  }
+  bag_.close();
+  const std::string active = bag_path_ + kActiveBagSuffix;
+  if (std::rename(active.c_str(), bag_path_.c_str()) != 0)
+  {
+    ROS_ERROR("excite_driver: cannot rename %s to %s", active.c_str(), bag_path_.c_str());
+    return;
+  }
+  ROS_INFO("excite_driver: wrote %s", bag_path_.c_str());
 }
 
 bool ExciteDriver::isControlTick(const ros::Time& stamp) const
@@ -144,6 +202,8 @@ void ExciteDriver::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
     return;
   }
   pose_ = check.pose;
+  last_odom_ = msg;
+  record(odom_sub_.getTopic(), msg->header.stamp, *msg);
   odom_stamp_ = msg->header.stamp;
   const ros::Time now = ros::Time::now();
   odom_arrival_ = now.isZero() ? odom_stamp_ : std::max(now, odom_stamp_);
@@ -158,13 +218,34 @@ void ExciteDriver::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
     finish(kExciteStopped, "odometry left the box");
     return;
   }
-  // Lockstep: the odometry stamped at a tick drives that tick; the simulator waits for its answer.
-  if (started_ && isControlTick(odom_stamp_) && odom_stamp_ > last_tick_)
+  answerTick(false);
+}
+
+void ExciteDriver::jointCallback(const sensor_msgs::JointState::ConstPtr& msg)
+{
+  last_joints_ = msg;
+  record(joint_sub_.getTopic(), msg->header.stamp, *msg);
+  if (lockstep_ && !finishing_)
   {
-    last_tick_ = odom_stamp_;
-    const int64_t ticks = static_cast<int64_t>(std::llround((odom_stamp_ - start_).toSec() * control_rate_));
-    command(static_cast<double>(ticks) * profile_->options().control_period, odom_stamp_);
+    answerTick(false);
   }
+}
+
+void ExciteDriver::answerTick(bool force)
+{
+  // Lockstep: the odometry stamped at a tick drives that tick, once the tick's joint states are in
+  // too; the simulator waits for the answer, so everything it published before is in the bag.
+  if (!started_ || finishing_ || !isControlTick(odom_stamp_) || odom_stamp_ <= last_tick_)
+  {
+    return;
+  }
+  if (!force && (!last_joints_ || last_joints_->header.stamp < odom_stamp_))
+  {
+    return;
+  }
+  last_tick_ = odom_stamp_;
+  const int64_t ticks = static_cast<int64_t>(std::llround((odom_stamp_ - start_).toSec() * control_rate_));
+  command(static_cast<double>(ticks) * profile_->options().control_period, odom_stamp_);
 }
 
 void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
@@ -172,12 +253,9 @@ void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
   const ros::WallTime now = ros::WallTime::now();
   if (finishing_)
   {
-    if (!lockstep_)
-    {
-      publish({}, ros::Time::now());  // a base with a cmd_vel timeout keeps getting zero meanwhile
-    }
     if (now >= finish_at_)
     {
+      closeBag();
       ros::shutdown();
     }
     return;
@@ -185,6 +263,14 @@ void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
   if (stop_requested_)
   {
     finish(kExciteInterrupted, "interrupted (SIGINT)");
+    return;
+  }
+  if (lockstep_ && started_ && isControlTick(odom_stamp_) && odom_stamp_ > last_tick_ &&
+      (now - odom_wall_).toSec() > kJointStatesWait)
+  {
+    ROS_WARN_THROTTLE(kWarnPeriod, "excite_driver: no %s stamped %.3f s after %.1f s (wall); answering without",
+                      joint_sub_.getTopic().c_str(), odom_stamp_.toSec(), kJointStatesWait);
+    answerTick(true);
     return;
   }
   if (!lockstep_ || started_)
@@ -196,6 +282,11 @@ void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
   {
     waiting = std::to_string(command_pub_.getNumSubscribers()) + " of " + std::to_string(wait_for_subscribers_) +
               " subscribers on " + command_pub_.getTopic();
+  }
+  else if (joint_sub_.getNumPublishers() == 0)
+  {
+    // The simulator publishes joint_states only to connected subscribers.
+    waiting = "a connection to " + joint_sub_.getTopic();
   }
   else if (!have_odom_ || !isControlTick(odom_stamp_))
   {
@@ -221,6 +312,12 @@ void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
   start_ = odom_stamp_ + ros::Duration(profile_->options().control_period);
   centre_ = pose_;
   last_tick_ = odom_stamp_;
+  recording_ = bag_.isOpen();
+  record(odom_sub_.getTopic(), last_odom_->header.stamp, *last_odom_);
+  if (last_joints_ && last_joints_->header.stamp == odom_stamp_)
+  {
+    record(joint_sub_.getTopic(), last_joints_->header.stamp, *last_joints_);
+  }
   ROS_INFO("excite_driver: the simulator waits at %.3f s (sim time); the excitation starts at %.3f s",
            odom_stamp_.toSec(), start_.toSec());
   publish({}, odom_stamp_);
@@ -228,11 +325,12 @@ void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
 
 void ExciteDriver::pacedTick(const ros::TimerEvent& /*event*/)
 {
+  const ros::Time now = ros::Time::now();
   if (finishing_)
   {
+    publish({}, now);  // a base with a command timeout keeps getting zero until the exit
     return;
   }
-  const ros::Time now = ros::Time::now();
   const bool fresh = have_odom_ && (now - odom_arrival_).toSec() <= odom_timeout_;
   if (!started_)
   {
@@ -245,6 +343,7 @@ void ExciteDriver::pacedTick(const ros::TimerEvent& /*event*/)
     started_ = true;
     start_ = now;
     centre_ = pose_;
+    recording_ = bag_.isOpen();
     ROS_INFO("excite_driver: start at %.3f s from (x %.3f m, y %.3f m, yaw %.3f rad)", now.toSec(), centre_.x,
              centre_.y, centre_.yaw);
   }
@@ -285,6 +384,7 @@ void ExciteDriver::publish(const WheelSpeeds& wheels, const ros::Time& stamp)
     msg->linear.x = body.v;
     msg->angular.z = body.omega;
     command_pub_.publish(msg);
+    record(command_pub_.getTopic(), ros::Time(), *msg);
     return;
   }
   auto msg = boost::make_shared<diffbot_msgs::WheelVelocities>();
@@ -293,6 +393,7 @@ void ExciteDriver::publish(const WheelSpeeds& wheels, const ros::Time& stamp)
   msg->right = wheels.right;
   msg->left = wheels.left;
   command_pub_.publish(msg);
+  record(command_pub_.getTopic(), stamp, *msg);
 }
 
 bool ExciteDriver::insideBox(const diffbot_msgs::planar::Pose2D& pose) const

@@ -3,8 +3,11 @@
 #include <diffbot_msgs/planar.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <sensor_msgs/JointState.h>
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -22,15 +25,25 @@ enum ExciteExit : int
   kExciteInterrupted = 3,  ///< SIGINT before the end
 };
 
+/// \brief Suffix of the bag while it is written; it is renamed to its name when closed.
+constexpr const char* kActiveBagSuffix = ".active";
+
 /**
  * \brief ROS adapter of ExcitationProfile: drives the robot of the namespace through the
  *        excitation and exits when it is done.
  *
- * ~lockstep true (with diffbot_sim in lockstep): answers each odom stamped at a control tick with
- * the profile's wheel_cmd stamped with that tick, as fast as the simulator runs. It starts once
- * the simulator waits for it (odometry stamped at a tick and none after it for ~settle_time of
- * wall time) and ~wait_for_subscribers nodes (the simulator and the recorder) take its commands:
- * it answers that tick with zero and the profile's t = 0 is the next tick.
+ * It records the run itself into the bag ~bag (rosbag C++ API): its commands, and the odom and
+ * joint_states it receives, under their resolved topic names, each at its header stamp (cmd_vel at
+ * the node's clock). The bag is written as <bag>.active and renamed to <bag> when closed, at the
+ * exit; so a bag without the suffix is complete. (rosbag record, a process of its own, drops
+ * messages from its 100-message subscription queues when the lockstep outruns it.)
+ *
+ * ~lockstep true (with diffbot_sim in lockstep): answers each control tick with the profile's
+ * wheel_cmd stamped with that tick once the tick's odom and joint_states have both arrived, as
+ * fast as the simulator runs; since the simulator waits for the answer, nothing is lost. It starts
+ * once the simulator waits for it (odometry stamped at a tick and none after it for ~settle_time
+ * of wall time), joint_states is connected and ~wait_for_subscribers nodes take its commands: it
+ * answers that tick with zero and the profile's t = 0 is the next tick.
  *
  * ~lockstep false (a real robot, or a simulator in real time): a timer at ~control_rate on the
  * node's clock publishes the profile at the time since the start on ~output (wheel_cmd stamped,
@@ -45,7 +58,7 @@ class ExciteDriver
 public:
   /**
    * \param nh the robot's namespace (odom, wheel_cmd, cmd_vel)
-   * \param private_nh ~config, ~lockstep, ~output, ~box, ~control_rate, ~speed_fraction,
+   * \param private_nh ~config, ~bag, ~lockstep, ~output, ~box, ~control_rate, ~speed_fraction,
    *        ~odom_timeout, ~wait_for_subscribers, ~settle_time, ~drain_time
    * \throws std::invalid_argument with one line naming the key and value
    */
@@ -59,6 +72,15 @@ public:
 
 private:
   void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
+  void jointCallback(const sensor_msgs::JointState::ConstPtr& msg);
+  /// Lockstep: answers the latest tick once its odometry and joint states are both in (or, with
+  /// force, without its joint states).
+  void answerTick(bool force);
+  /// Writes a message into the bag while recording.
+  template <class M>
+  void record(const std::string& topic, const ros::Time& stamp, const M& msg);
+  /// Closes the bag and drops its .active suffix.
+  void closeBag();
   /// Lockstep: starts when the simulator waits; both modes: SIGINT, the drain.
   void watchTimer(const ros::WallTimerEvent& event);
   /// Paced: one control period.
@@ -86,6 +108,12 @@ private:
 
   ros::Publisher command_pub_;
   ros::Subscriber odom_sub_;
+  ros::Subscriber joint_sub_;
+  std::string bag_path_;
+  rosbag::Bag bag_;
+  bool recording_ = false;
+  nav_msgs::Odometry::ConstPtr last_odom_;          ///< latest odometry (recorded at the start)
+  sensor_msgs::JointState::ConstPtr last_joints_;   ///< latest joint states (recorded at the start)
   ros::WallTimer watch_timer_;
   ros::Timer paced_timer_;
 

@@ -21,6 +21,7 @@
 #include <map>
 #include <regex>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "diffbot_bringup/excitation.h"
@@ -54,14 +55,16 @@ Params readParams()
   return p;
 }
 
-/// The line of roslaunch's log that reports how the driver's process ended ("" when none).
+/// How roslaunch reports the end of the driver (a required node): the line after "REQUIRED process
+/// [excite_driver-N] has died!", "process has finished cleanly" for exit code 0, "process has died
+/// [pid P, exit code N, ...]" otherwise ("" when there is none).
 std::string driverEnd(const std::string& log)
 {
   const std::string text = std::regex_replace(log, std::regex("\x1b\\[[0-9;]*m"), "");
   std::smatch match;
-  if (std::regex_search(text, match, std::regex("\\[excite_driver-[0-9]+\\] process has [^\n]*")))
+  if (std::regex_search(text, match, std::regex("REQUIRED process \\[excite_driver-[0-9]+\\] has died!\\s*\n([^\n]*)")))
   {
-    return match.str();
+    return match[1].str();
   }
   return "";
 }
@@ -75,9 +78,11 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
   const diffbot_bringup::ExcitationProfile profile(robot, diffbot_bringup::ExcitationOptions());
   const double period = diffbot_bringup::ExcitationOptions().control_period;
 
-  std::filesystem::create_directories(p.base_dir);
-  const std::string dir = diffbot_test::makeTempDir(p.base_dir + "/excite");
-  ASSERT_FALSE(dir.empty());
+  ASSERT_FALSE(p.base_dir.empty()) << "~base_dir not set";
+  const std::string dir = p.base_dir;  // an anonymous name of its own (the .test file)
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  ASSERT_FALSE(ec) << dir << ": " << ec.message();
   const std::string bag_path = dir + "/excite.bag";
   const std::string log_path = dir + "/roslaunch.log";
   const int port = diffbot_test::freePort();
