@@ -20,11 +20,13 @@
 #include <filesystem>
 #include <map>
 #include <regex>
+#include <set>
 #include <string>
 #include <system_error>
 #include <vector>
 
 #include "diffbot_bringup/excitation.h"
+#include "excite_bag.h"
 #include "scenario_runs.h"
 
 namespace
@@ -147,8 +149,6 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
   // /odom and /joint_states: every odometry period from the first command to the last.
   const double odom_period = period / kOdomPerTick;
   std::map<std::string, std::vector<double>> stamps;
-  double max_effort[2] = { -1e9, -1e9 };
-  double min_effort[2] = { 1e9, 1e9 };
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{ "/odom", "/joint_states" })))
   {
     if (auto odom = m.instantiate<nav_msgs::Odometry>())
@@ -159,18 +159,12 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
     else if (auto joints = m.instantiate<sensor_msgs::JointState>())
     {
       stamps["/joint_states"].push_back((joints->header.stamp - start).toSec());
-      ASSERT_EQ(2u, joints->name.size());
-      ASSERT_EQ(2u, joints->position.size());
-      ASSERT_EQ(2u, joints->velocity.size());
-      ASSERT_EQ(2u, joints->effort.size());
-      for (int i = 0; i < 2; ++i)
-      {
-        max_effort[i] = std::max(max_effort[i], joints->effort[i]);
-        min_effort[i] = std::min(min_effort[i], joints->effort[i]);
-      }
     }
   }
+  const diffbot_test::ExciteBagSummary summary = diffbot_test::summarizeExciteBag(bag);
   bag.close();
+  EXPECT_EQ(0u, summary.malformed_joint_states);
+  EXPECT_EQ((std::set<std::string>{ "/wheel_cmd", "/odom", "/joint_states" }), summary.topics());
   const double run = (last - start).toSec();
   for (const char* topic : { "/odom", "/joint_states" })
   {
@@ -193,8 +187,8 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
   const double limit = robot.params.wheel_radius * robot.params.max_traction_force;
   for (int i = 0; i < 2; ++i)
   {
-    EXPECT_NEAR(limit, max_effort[i], kEffortTolerance * limit) << "joint " << i;
-    EXPECT_NEAR(-limit, min_effort[i], kEffortTolerance * limit) << "joint " << i;
+    EXPECT_NEAR(limit, summary.max_effort[i], kEffortTolerance * limit) << "joint " << i;
+    EXPECT_NEAR(-limit, summary.min_effort[i], kEffortTolerance * limit) << "joint " << i;
   }
 }
 
