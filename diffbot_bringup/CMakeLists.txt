@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   diffbot_sim
   geometry_msgs
   nav_msgs
+  rosbag_storage
   roscpp
   sensor_msgs
   std_srvs
@@ -34,6 +35,7 @@ catkin_package(CATKIN_DEPENDS
   diffbot_sim
   geometry_msgs
   nav_msgs
+  rosbag_storage
   roscpp
   sensor_msgs
   std_srvs
@@ -60,6 +62,20 @@ target_link_libraries(scenario_runner ${PROJECT_NAME}_scenario ${catkin_LIBRARIE
 add_dependencies(scenario_runner ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS scenario_runner
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+
+# Excitation for the identification (issue 12, launch/excite.launch, docs/IDENTIFY.md).
+# ROS-free: the robot file and the excitation profile (include/diffbot_bringup/excitation.h).
+add_library(${PROJECT_NAME}_excitation STATIC src/excitation.cpp)
+target_link_libraries(${PROJECT_NAME}_excitation ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_excitation ${catkin_EXPORTED_TARGETS})
+# The driver node: the profile in lockstep with the simulator, or paced on a real robot in a box;
+# it records the run (rosbag_storage).
+add_executable(excite_driver src/excite_driver.cpp src/excite_driver_node.cpp)
+target_link_libraries(excite_driver ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
+add_dependencies(excite_driver ${catkin_EXPORTED_TARGETS})
+install(TARGETS excite_driver
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
@@ -144,6 +160,24 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(lockstep_stall_test ${catkin_LIBRARIES})
   add_dependencies(lockstep_stall_test scenario_runner ${catkin_EXPORTED_TARGETS})
   add_rostest(test/lockstep_stall_startup.test DEPENDENCIES lockstep_stall_test)
+
+  # Excitation tests.
+  # ROS-free: the robot files, the profile's signs, saturation (diffbot_sim_core run over it), box.
+  catkin_add_gtest(excitation_test test/excitation_test.cpp)
+  if(TARGET excitation_test)
+    target_link_libraries(excitation_test ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
+    target_compile_definitions(excitation_test PRIVATE DIFFBOT_BRINGUP_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  endif()
+  # excite.launch for config/robots/com_ahead.yaml with its own master: driver exit 0, bag closed,
+  # every tick's wheel_cmd, odom and joint_states without a gap, efforts at r F_max both ways.
+  add_rostest_gtest(excite_launch_test test/excite_launch.test test/excite_launch_test.cpp)
+  target_link_libraries(excite_launch_test ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
+  add_dependencies(excite_launch_test excite_driver ${catkin_EXPORTED_TARGETS})
+  # excite_driver as on a real robot: paced on the clock of a simulator at 4x real time, cmd_vel,
+  # a 0.25 m box: bag closed, /cmd_vel ending at zero, efforts at r F_max both ways, in the box.
+  add_rostest_gtest(excite_paced_test test/excite_paced.test test/excite_paced_test.cpp)
+  target_link_libraries(excite_paced_test ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
+  add_dependencies(excite_paced_test excite_driver ${catkin_EXPORTED_TARGETS})
 
   # Reliability tests.
   # The controller alone, the test as its simulator: odometry stops and returns; the controller's
