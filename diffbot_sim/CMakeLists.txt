@@ -12,8 +12,10 @@ find_package(catkin REQUIRED COMPONENTS
   nav_msgs
   nodelet
   pluginlib
+  rosbag
   roscpp
   rosgraph_msgs
+  roslib
   sensor_msgs
   std_msgs
   std_srvs
@@ -23,6 +25,8 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
 )
 find_package(Eigen3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -48,9 +52,10 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
-# ROS-free model library: parameters, eq 1-16, RK4.
+# ROS-free model library: parameters, eq 1-16, RK4, identification of the parameter groups.
 add_library(${PROJECT_NAME}_core
   src/diff_drive_model.cpp
+  src/identification.cpp
   src/model_params.cpp
   src/simulator.cpp
 )
@@ -73,6 +78,20 @@ add_executable(${PROJECT_NAME}_node src/${PROJECT_NAME}_node.cpp)
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
+# Identification tools (docs/IDENTIFY.md): a run's bag and robot files (rosbag, yaml-cpp), then
+# `identify` (fit the parameter groups, write a robot file) and `validate` (replay, prediction error).
+add_library(${PROJECT_NAME}_identify src/identify/run_bag.cpp src/identify/robot_file.cpp)
+target_link_libraries(${PROJECT_NAME}_identify ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_include_directories(${PROJECT_NAME}_identify SYSTEM PUBLIC ${YAML_CPP_INCLUDE_DIRS})
+add_dependencies(${PROJECT_NAME}_identify ${catkin_EXPORTED_TARGETS})
+add_executable(${PROJECT_NAME}_identify_tool src/identify/identify.cpp)
+set_target_properties(${PROJECT_NAME}_identify_tool PROPERTIES OUTPUT_NAME identify)
+target_link_libraries(${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_identify ${catkin_LIBRARIES})
+add_executable(${PROJECT_NAME}_validate_tool src/identify/validate.cpp)
+set_target_properties(${PROJECT_NAME}_validate_tool PROPERTIES OUTPUT_NAME validate)
+target_link_libraries(${PROJECT_NAME}_validate_tool ${PROJECT_NAME}_identify ${catkin_LIBRARIES})
+catkin_install_python(PROGRAMS scripts/plot_validation.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
+
 # Measurement tools: roscpp round trip between two processes, and the achieved real-time factor.
 add_executable(ping_pong src/tools/ping_pong.cpp)
 target_link_libraries(ping_pong ${catkin_LIBRARIES})
@@ -81,6 +100,7 @@ target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
 
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_params ping_pong rtf_meter
+                ${PROJECT_NAME}_identify ${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_validate_tool
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -98,6 +118,20 @@ if(CATKIN_ENABLE_TESTING)
     test/test_simulator.cpp
     test/test_main.cpp
   )
+  # Identification of the parameter groups on runs simulated in-process.
+  catkin_add_gtest(test_identification test/test_identification.cpp test/test_main.cpp)
+  if(TARGET test_identification)
+    target_link_libraries(test_identification ${PROJECT_NAME}_core)
+  endif()
+  # The tools on bags written with rosbag::Bag: a bag without /odom, and identify + validate end to end.
+  catkin_add_gtest(test_identify_bag test/test_identify_bag.cpp test/test_main.cpp)
+  if(TARGET test_identify_bag)
+    target_link_libraries(test_identify_bag ${PROJECT_NAME}_identify ${catkin_LIBRARIES})
+    add_dependencies(test_identify_bag ${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_validate_tool)
+    target_compile_definitions(test_identify_bag PRIVATE
+      IDENTIFY_EXE="$<TARGET_FILE:${PROJECT_NAME}_identify_tool>"
+      VALIDATE_EXE="$<TARGET_FILE:${PROJECT_NAME}_validate_tool>")
+  endif()
   # 1e5 simulated seconds of turning (about 30 s of CPU), a binary of its own.
   catkin_add_gtest(test_long_run test/test_long_run.cpp test/test_main.cpp)
   if(TARGET test_long_run)
@@ -111,8 +145,6 @@ if(CATKIN_ENABLE_TESTING)
   set(DIFFBOT_SHIPPED_YAML "${CMAKE_SOURCE_DIR}/diffbot_bringup/config/diffbot.yaml")
   set(DIFFBOT_CONTROLLER_YAML "${CMAKE_SOURCE_DIR}/diffbot_control/config/posture_controller.yaml")
   if(EXISTS "${DIFFBOT_SHIPPED_YAML}" AND EXISTS "${DIFFBOT_CONTROLLER_YAML}")
-    find_package(PkgConfig REQUIRED)
-    pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
     catkin_add_gtest(test_sim_defaults test/test_defaults.cpp test/test_main.cpp)
     target_link_libraries(test_sim_defaults ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
     target_include_directories(test_sim_defaults SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})

@@ -16,6 +16,9 @@
   <depend>pluginlib</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>roslib</depend>
+  <depend>yaml-cpp</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
@@ -27,7 +30,7 @@
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
-  <test_depend>yaml-cpp</test_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

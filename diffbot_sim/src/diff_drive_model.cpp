@@ -100,6 +100,17 @@ bool DiffDriveModel::setPose(double x, double y, double phi)
   return true;
 }
 
+bool DiffDriveModel::setState(const ModelState& s)
+{
+  if (!toVector(s).allFinite())
+  {
+    return false;
+  }
+  state_ = s;
+  state_.phi = wrapAngle(s.phi);
+  return true;
+}
+
 void DiffDriveModel::reset()
 {
   state_ = {};

@@ -75,6 +75,14 @@ public:
    */
   bool setPose(double x, double y, double phi);
 
+  /**
+   * \brief Sets the whole state, velocities included (references kept), e.g. to start a replay
+   *        from a measured state.
+   * \param s the new state; phi is wrapped
+   * \return false (nothing changed) when a value is not finite
+   */
+  bool setState(const ModelState& s);
+
   /// \brief Back to the origin at rest, wheel angles zero, references zero.
   void reset();
 

@@ -1,0 +1,186 @@
+// validate <bag> --config <fitted.yaml> [--csv out.csv] [--png out.png] [--max-position-error METRES]
+//
+// Replays the bag's wheel references through the model with the robot file's parameters, from
+// the first sample's measured state, and reports how far the prediction is from the measured
+// odometry (issue 12; docs/IDENTIFY.md). The PNG is drawn by scripts/plot_validation.py from the CSV.
+
+#include <ros/package.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "diffbot_sim/identification.h"
+#include "robot_file.h"
+#include "run_bag.h"
+
+namespace
+{
+using namespace diffbot_sim::identification;
+
+constexpr int kExitBadInput = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitOverBound = 3;
+constexpr const char* kPython = "/usr/bin/python3";
+
+constexpr const char* kUsage =
+    "usage: validate <bag> --config <fitted.yaml> [--csv out.csv] [--png out.png] [--max-position-error M]\n"
+    "  --config FILE             the robot file to replay the references through\n"
+    "  --csv FILE                measured and predicted t, v, omega, x, y, yaw per sample\n"
+    "  --png FILE                plot of measured vs predicted v, omega and path (needs python3-matplotlib)\n"
+    "  --max-position-error M    exit 3 when the predicted path leaves the measured one by more [m]\n";
+
+int fail(int code, const std::string& message)
+{
+  std::cerr << "validate: " << message << std::endl;
+  return code;
+}
+
+bool writeCsv(const std::string& path, const RunData& data, const Validation& v)
+{
+  std::ofstream out(path);
+  out << "t,v_measured,v_predicted,omega_measured,omega_predicted,x_measured,y_measured,x_predicted,y_predicted,"
+         "yaw_measured,yaw_predicted\n";
+  out.precision(9);
+  for (size_t k = 0; k < data.samples.size(); ++k)
+  {
+    const Sample& s = data.samples[k];
+    const auto& p = v.predicted[k].state;
+    out << s.time << ',' << s.v << ',' << p.v << ',' << s.omega << ',' << p.omega << ',' << s.x << ',' << s.y << ','
+        << p.x << ',' << p.y << ',' << s.yaw << ',' << p.phi << '\n';
+  }
+  out.close();
+  return static_cast<bool>(out);
+}
+
+/// Runs /usr/bin/python3 script csv png; returns its exit status (or -1).
+int plot(const std::string& script, const std::string& csv, const std::string& png)
+{
+  const pid_t pid = fork();
+  if (pid == 0)
+  {
+    execl(kPython, kPython, script.c_str(), csv.c_str(), png.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status))
+  {
+    return -1;
+  }
+  return WEXITSTATUS(status);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  CommonArgs common;
+  std::string csv;
+  std::string png;
+  double max_position_error = 0.0;
+  std::string error;
+  for (size_t i = 0; i < args.size() && error.empty(); ++i)
+  {
+    const std::string& a = args[i];
+    if (a == "-h" || a == "--help")
+    {
+      std::cout << kUsage << kCommonOptionsHelp;
+      return 0;
+    }
+    if (takeCommonArg(args, i, common, error))
+    {
+      continue;
+    }
+    if ((a == "--csv" || a == "--png" || a == "--max-position-error") && i + 1 < args.size())
+    {
+      const std::string& value = args[++i];
+      if (a == "--csv")
+      {
+        csv = value;
+      }
+      else if (a == "--png")
+      {
+        png = value;
+      }
+      else
+      {
+        max_position_error = positiveNumber(a, value, error);
+      }
+    }
+    else
+    {
+      error = "unknown or incomplete option '" + a + "'";
+    }
+  }
+  if (error.empty() && (common.bag.empty() || common.config.empty()))
+  {
+    error = "a bag and --config are required";
+  }
+  if (!error.empty())
+  {
+    std::cerr << "validate: " << error << "\n" << kUsage;
+    return kExitUsage;
+  }
+  RobotFile config;
+  error = loadRobotFile(common.config, config);
+  if (!error.empty())
+  {
+    return fail(kExitBadInput, error);
+  }
+  const BagRun run = readRunBag(common.bag, common.topics, config.params.wheel_radius, config.params.wheel_separation);
+  if (!run.error.empty())
+  {
+    return fail(kExitBadInput, run.error);
+  }
+  const Validation v = validate(config.params, run.data);
+  const double duration = run.data.samples.back().time - run.data.samples.front().time;
+  std::printf("validate: %zu samples over %.2f s, path %.3f m, replayed through %s\n", run.data.samples.size(),
+              duration, v.path_length, common.config.c_str());
+  std::printf("  v     RMS error %.3g m/s (%.2f %% of the peak %.3g m/s)\n", v.rms_v,
+              v.peak_v > 0.0 ? 100.0 * v.rms_v / v.peak_v : 0.0, v.peak_v);
+  std::printf("  omega RMS error %.3g rad/s (%.2f %% of the peak %.3g rad/s)\n", v.rms_omega,
+              v.peak_omega > 0.0 ? 100.0 * v.rms_omega / v.peak_omega : 0.0, v.peak_omega);
+  std::printf("  path  largest position error %.4g m (%.2f %% of the path), at the end %.4g m and %.4g rad\n",
+              v.max_position_error, v.path_length > 0.0 ? 100.0 * v.max_position_error / v.path_length : 0.0,
+              v.final_position_error, v.final_yaw_error);
+
+  if (!png.empty() && csv.empty())
+  {
+    csv = png + ".csv";
+  }
+  if (!csv.empty())
+  {
+    if (!writeCsv(csv, run.data, v))
+    {
+      return fail(kExitBadInput, "cannot write '" + csv + "'");
+    }
+    std::printf("wrote %s\n", csv.c_str());
+  }
+  if (!png.empty())
+  {
+    const std::string package = ros::package::getPath("diffbot_sim");
+    if (package.empty())
+    {
+      return fail(kExitBadInput, "cannot find the package diffbot_sim for its plot script (source the workspace)");
+    }
+    const int status = plot(package + "/scripts/plot_validation.py", csv, png);
+    if (status != 0)
+    {
+      return fail(kExitBadInput, "the plot script failed (status " + std::to_string(status) + ")");
+    }
+    std::printf("wrote %s\n", png.c_str());
+  }
+  if (max_position_error > 0.0 && !(v.max_position_error <= max_position_error))
+  {
+    return fail(kExitOverBound, "the predicted path leaves the measured one by " +
+                                    std::to_string(v.max_position_error) + " m, more than --max-position-error " +
+                                    std::to_string(max_position_error) + " m");
+  }
+  return 0;
+}
