@@ -50,7 +50,10 @@ catkin_package(
   DEPENDS EIGEN3
 )
 
-include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+include_directories(include ${catkin_INCLUDE_DIRS})
+# Eigen as a system header: GCC's -Wmaybe-uninitialized false positives inside its small dynamic
+# products (the identification's least squares) are not ours to fix.
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
 
 # ROS-free model library: parameters, eq 1-16, RK4, identification of the parameter groups.
 add_library(${PROJECT_NAME}_core
@@ -80,7 +83,7 @@ add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catk
 
 # Identification tools (docs/IDENTIFY.md): a run's bag and robot files (rosbag, yaml-cpp), then
 # `identify` (fit the parameter groups, write a robot file) and `validate` (replay, prediction error).
-add_library(${PROJECT_NAME}_identify src/identify/run_bag.cpp src/identify/robot_file.cpp)
+add_library(${PROJECT_NAME}_identify src/identify/robot_file.cpp src/identify/run_bag.cpp)
 target_link_libraries(${PROJECT_NAME}_identify ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 target_include_directories(${PROJECT_NAME}_identify SYSTEM PUBLIC ${YAML_CPP_INCLUDE_DIRS})
 add_dependencies(${PROJECT_NAME}_identify ${catkin_EXPORTED_TARGETS})
@@ -90,7 +93,7 @@ target_link_libraries(${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_identify ${c
 add_executable(${PROJECT_NAME}_validate_tool src/identify/validate.cpp)
 set_target_properties(${PROJECT_NAME}_validate_tool PROPERTIES OUTPUT_NAME validate)
 target_link_libraries(${PROJECT_NAME}_validate_tool ${PROJECT_NAME}_identify ${catkin_LIBRARIES})
-catkin_install_python(PROGRAMS scripts/plot_validation.py DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
+catkin_install_python(PROGRAMS scripts/plot_validation.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Measurement tools: roscpp round trip between two processes, and the achieved real-time factor.
 add_executable(ping_pong src/tools/ping_pong.cpp)
@@ -99,8 +102,8 @@ add_executable(rtf_meter src/tools/rtf_meter.cpp)
 target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_params ping_pong rtf_meter
-                ${PROJECT_NAME}_identify ${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_validate_tool
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_identify ${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_node
+                ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_params ${PROJECT_NAME}_validate_tool ping_pong rtf_meter
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -20,6 +20,8 @@ namespace
 // effort) to the measured ones is exact on noise-free data from our simulator and unbiased with
 // white measurement noise. The finite-difference fit is kept as the starting point only.
 
+/// Eigenvalues of J^T J below this fraction of the largest count as no information [-].
+constexpr double kRankTolerance = 1.0e-14;
 /// Relative step of the finite-difference Jacobian (log-parameters, scaled others) [-].
 constexpr double kJacobianStep = 1.0e-6;
 /// Levenberg-Marquardt: iterations at most, damping start and factors [-].
@@ -402,8 +404,9 @@ Start equationErrorStart(const RunData& data, const Problem& problem, double r, 
       xw(k, 0) = 0.5 * track * (ur - ul);
       xw(k, 1) = -wv[k];
     }
-    const Eigen::Vector2d pv = xv.colPivHouseholderQr().solve(ydv);
-    const Eigen::Vector2d pw = xw.colPivHouseholderQr().solve(ydw);
+    // Two unknowns each: the normal equations are well enough conditioned for a starting point.
+    const Eigen::Vector2d pv = (xv.transpose() * xv).ldlt().solve(xv.transpose() * ydv);
+    const Eigen::Vector2d pw = (xw.transpose() * xw).ldlt().solve(xw.transpose() * ydw);
     if (!(pv[0] > 0.0) || !(pw[0] > 0.0))
     {
       continue;
@@ -482,7 +485,21 @@ Eigen::MatrixXd covariance(const Fit& fit)
 {
   const Eigen::MatrixXd jtj = fit.jacobian.transpose() * fit.jacobian;
   const double dof = std::max<double>(1.0, static_cast<double>(fit.residuals.size() - fit.p.size()));
-  const Eigen::MatrixXd inverse = jtj.completeOrthogonalDecomposition().pseudoInverse();
+  // Pseudo-inverse through the eigen-decomposition: a direction the data do not touch (an
+  // eigenvalue below kRankTolerance of the largest) gets no information, i.e. no variance here,
+  // and its group is reported as not determined by its own criterion.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(jtj);
+  const Eigen::VectorXd values = eig.eigenvalues();
+  Eigen::VectorXd inverse_values = Eigen::VectorXd::Zero(values.size());
+  const double largest = values.maxCoeff();
+  for (int i = 0; i < values.size(); ++i)
+  {
+    if (values[i] > kRankTolerance * largest)
+    {
+      inverse_values[i] = 1.0 / values[i];
+    }
+  }
+  const Eigen::MatrixXd inverse = eig.eigenvectors() * inverse_values.asDiagonal() * eig.eigenvectors().transpose();
   return inverse * (fit.cost / dof);
 }
 
@@ -797,9 +814,10 @@ Result identify(const RunData& data, double r, double track, const Options& opti
   {
     scaled.col(static_cast<int>(i)) = best.jacobian.col(cols[i]) * (cols[i] == lay.c ? track / 2.0 : 1.0);
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled);
-  const auto sv = svd.singularValues();
-  result.condition_number = sv[sv.size() - 1] > 0.0 ? sv[0] / sv[sv.size() - 1] : std::numeric_limits<double>::infinity();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled.transpose() * scaled, Eigen::EigenvaluesOnly);
+  const Eigen::VectorXd ev = eig.eigenvalues();  // ascending
+  result.condition_number =
+      ev[0] > 0.0 ? std::sqrt(ev[ev.size() - 1] / ev[0]) : std::numeric_limits<double>::infinity();
   std::ostringstream msg;
   if (!(result.condition_number <= kMaxConditionNumber))
   {

@@ -27,6 +27,14 @@ using test::simulateRun;
 constexpr double kNoiseFreeTolerance = 0.01;  ///< every determined group within 1 % on noise-free data [-]
 constexpr double kNoisyTolerance = 0.05;      ///< ... within 5 % with noise [-]
 constexpr double kNoiseFraction = 0.02;       ///< sigma = 2 % of the run's peaks (issue 12) [-]
+constexpr double kNoiseFreeDuration = 20.0;   ///< noise-free runs need less data (the test's time) [s]
+
+RunSpec noiseFreeSpec()
+{
+  RunSpec spec;
+  spec.duration = kNoiseFreeDuration;
+  return spec;
+}
 
 struct Robot
 {
@@ -121,18 +129,18 @@ void expectAbsolute(const Result& result, const ModelParams& truth, double toler
 }
 
 // Bounds on the largest distance between the run's path and the fitted robot's replay of its
-// references (40 s, about 2.5 m of path) [m].
+// references (noise-free: 20 s, about 1.5 m of path; noisy: 40 s, about 3 m) [m].
 constexpr double kNoiseFreePathBound = 1.0e-3;
 constexpr double kNoisyPathBound = 0.03;
 
 /// The fitted groups split into a robot file with the default robot as the config (its masses are
 /// kept), replayed against the noise-free run: the largest distance from the path it took.
-double pathError(const Result& result, const ModelParams& truth, const std::string& label)
+double pathError(const Result& result, const ModelParams& truth, const RunSpec& clean, const std::string& label)
 {
   const identification::Split split = identification::splitIntoKeys(result, test::defaultParams(), {});
   EXPECT_TRUE(split.error.empty()) << split.error;
   EXPECT_EQ(split.source.size(), 10u);
-  const identification::Validation v = identification::validate(split.params, simulateRun(truth, RunSpec{}));
+  const identification::Validation v = identification::validate(split.params, simulateRun(truth, clean));
   std::printf("%-24s path %.2f m: largest position error %.1e m, at the end %.1e m and %.1e rad\n", label.c_str(),
               v.path_length, v.max_position_error, v.final_position_error, v.final_yaw_error);
   return v.max_position_error;
@@ -143,7 +151,7 @@ TEST(Identification, NoiseFreeWithinOnePercent)
   for (const Robot& robot : robots())
   {
     const std::string label = std::string(robot.name) + " noise-free";
-    const RunData data = simulateRun(robot.params, RunSpec{});
+    const RunData data = simulateRun(robot.params, noiseFreeSpec());
     const ModelParams& p = robot.params;
     // The groups alone: no absolute values.
     const Result groups = identification::identify(data, p.wheel_radius, p.wheel_separation, {});
@@ -160,7 +168,7 @@ TEST(Identification, NoiseFreeWithinOnePercent)
     EXPECT_NEAR(split.params.chassis_inertia, p.chassis_inertia, kNoiseFreeTolerance * p.chassis_inertia);
     EXPECT_NEAR(split.params.wheel_loop_gain, p.wheel_loop_gain, kNoiseFreeTolerance * p.wheel_loop_gain);
     EXPECT_NEAR(split.params.max_traction_force, p.max_traction_force, kNoiseFreeTolerance * p.max_traction_force);
-    EXPECT_LT(pathError(groups, p, label), kNoiseFreePathBound);
+    EXPECT_LT(pathError(groups, p, noiseFreeSpec(), label), kNoiseFreePathBound);
     // The mass and the wheel inertia fix the absolute values (the fit is the same).
     const Result mass = identification::identify(data, p.wheel_radius, p.wheel_separation, massOptions(p));
     expectAbsolute(mass, p, kNoiseFreeTolerance, label + " mass");
@@ -180,7 +188,7 @@ TEST(Identification, NoisyWithinFivePercent)
     expectGroups(result, p, kNoisyTolerance, label, !robot.com_determined_with_noise);
     EXPECT_EQ(result.com_determined, robot.com_determined_with_noise) << label;
     expectAbsolute(result, p, kNoisyTolerance, label + " mass");
-    EXPECT_LT(pathError(result, p, label), kNoisyPathBound);
+    EXPECT_LT(pathError(result, p, RunSpec{}, label), kNoisyPathBound);
   }
 }
 
@@ -192,7 +200,7 @@ TEST(Identification, EffortGivesTheAbsoluteValues)
     options.use_effort = true;
     for (const double noise : { 0.0, kNoiseFraction })
     {
-      RunSpec spec;
+      RunSpec spec = noise > 0.0 ? RunSpec{} : noiseFreeSpec();
       spec.noise_fraction = noise;
       const RunData data = simulateRun(robot.params, spec);
       const Result result =

@@ -193,6 +193,21 @@ TEST(IdentifyBag, FittedRobotFileReproducesThePath)
                           dir.path);
   std::printf("%s", val.out.c_str());
   EXPECT_EQ(val.status, 0) << val.out << val.err;
+
+  // DIFFBOT_IDENTIFY_EXAMPLE=<dir>: keep the bag, the files and the plot (docs/IDENTIFY.md's example).
+  const char* example = std::getenv("DIFFBOT_IDENTIFY_EXAMPLE");
+  if (example != nullptr)
+  {
+    for (const char* name : { "run.bag", "robot.yaml", "fitted.yaml" })
+    {
+      std::filesystem::copy_file(dir.path + "/" + name, std::string(example) + "/" + name,
+                                 std::filesystem::copy_options::overwrite_existing);
+    }
+    const ToolRun png = runTool(std::string(VALIDATE_EXE) + " '" + bag + "' --config '" + fitted + "' --png '" +
+                                    example + "/identify_validation.png'",
+                                dir.path);
+    EXPECT_EQ(png.status, 0) << png.out << png.err;
+  }
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -27,6 +28,7 @@ constexpr int kExitBadInput = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitOverBound = 3;
 constexpr const char* kPython = "/usr/bin/python3";
+constexpr const char* kPlotScript = "plot_validation.py";
 
 constexpr const char* kUsage =
     "usage: validate <bag> --config <fitted.yaml> [--csv out.csv] [--png out.png] [--max-position-error M]\n"
@@ -56,6 +58,23 @@ bool writeCsv(const std::string& path, const RunData& data, const Validation& v)
   }
   out.close();
   return static_cast<bool>(out);
+}
+
+/// The plot script: beside this executable where installed, else in the package's scripts/ (devel space).
+std::string plotScript()
+{
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && std::filesystem::exists(self.parent_path() / kPlotScript))
+  {
+    return (self.parent_path() / kPlotScript).string();
+  }
+  const std::string package = ros::package::getPath("diffbot_sim");
+  if (!package.empty() && std::filesystem::exists(package + "/scripts/" + kPlotScript))
+  {
+    return package + "/scripts/" + kPlotScript;
+  }
+  return {};
 }
 
 /// Runs /usr/bin/python3 script csv png; returns its exit status (or -1).
@@ -164,12 +183,12 @@ int main(int argc, char** argv)
   }
   if (!png.empty())
   {
-    const std::string package = ros::package::getPath("diffbot_sim");
-    if (package.empty())
+    const std::string script = plotScript();
+    if (script.empty())
     {
-      return fail(kExitBadInput, "cannot find the package diffbot_sim for its plot script (source the workspace)");
+      return fail(kExitBadInput, std::string("cannot find ") + kPlotScript + " (source the workspace)");
     }
-    const int status = plot(package + "/scripts/plot_validation.py", csv, png);
+    const int status = plot(script, csv, png);
     if (status != 0)
     {
       return fail(kExitBadInput, "the plot script failed (status " + std::to_string(status) + ")");
