@@ -50,6 +50,18 @@ constexpr double kTimeEpsilon = 1.0e-9;
 /// Wheels' share of the representative robot of paramsFromGroups() [-].
 constexpr double kNegligibleFraction = 1.0e-6;
 
+/// The state at a sample: its measured pose with the given velocities.
+ModelState stateAt(const Sample& s, double v, double omega)
+{
+  ModelState state;
+  state.x = s.x;
+  state.y = s.y;
+  state.phi = s.yaw;
+  state.v = v;
+  state.omega = omega;
+  return state;
+}
+
 /// Where each parameter sits in the fit vector; -1: not fitted.
 struct Layout
 {
@@ -133,13 +145,7 @@ public:
     {
       return false;
     }
-    const Sample& first = data_.samples.front();
-    ModelState initial;
-    initial.x = first.x;
-    initial.y = first.y;
-    initial.phi = first.yaw;
-    initial.v = p[l.v0];
-    initial.omega = p[l.w0];
+    const ModelState initial = stateAt(data_.samples.front(), p[l.v0], p[l.w0]);
     out = replay(params, data_, initial, options_.max_step);
     ++replays_;
     return true;
@@ -772,11 +778,7 @@ Result identify(const RunData& data, double r, double track, const Options& opti
   result.rms_effort = rms.effort;
   result.replays = problem.replays();
   result.groups = problem.groups(lay, best.p);
-  result.initial.x = data.samples.front().x;
-  result.initial.y = data.samples.front().y;
-  result.initial.phi = data.samples.front().yaw;
-  result.initial.v = best.p[lay.v0];
-  result.initial.omega = best.p[lay.w0];
+  result.initial = stateAt(data.samples.front(), best.p[lay.v0], best.p[lay.w0]);
   std::vector<Prediction> pred;
   problem.predict(lay, best.p, pred);
   saturatedSamples(pred, data, std::numeric_limits<double>::infinity(), r, track, result.max_wheel_error);
@@ -1005,13 +1007,7 @@ Validation validate(const ModelParams& params, const RunData& data, double max_s
     return out;
   }
   const Sample& first = data.samples.front();
-  ModelState initial;
-  initial.x = first.x;
-  initial.y = first.y;
-  initial.phi = first.yaw;
-  initial.v = first.v;
-  initial.omega = first.omega;
-  out.predicted = replay(params, data, initial, max_step);
+  out.predicted = replay(params, data, stateAt(first, first.v, first.omega), max_step);
   double sv = 0.0;
   double sw = 0.0;
   for (size_t k = 0; k < data.samples.size(); ++k)
