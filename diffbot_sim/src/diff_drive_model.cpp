@@ -48,12 +48,10 @@ bool DiffDriveModel::setWheelReferences(const WheelSpeeds& reference)
   return true;
 }
 
-DiffDriveModel::Vector DiffDriveModel::derivative(const Vector& s) const
+Eigen::Vector2d DiffDriveModel::accelerations(double v, double omega) const
 {
   const double r = params_.wheel_radius;
   const double track = params_.wheel_separation;
-  const double v = s[kV];
-  const double omega = s[kOmega];
   const WheelSpeeds wheels = wheelSpeedsFromBody({ v, omega }, r, track);
   const double force_r =
       tractionForce(params_.wheel_loop_gain, params_.max_traction_force, reference_.right, wheels.right);
@@ -61,16 +59,39 @@ DiffDriveModel::Vector DiffDriveModel::derivative(const Vector& s) const
       tractionForce(params_.wheel_loop_gain, params_.max_traction_force, reference_.left, wheels.left);
   // tau = r F, so (tau_R + tau_L) / r = F_R + F_L and L / (2r) (tau_R - tau_L) = L / 2 (F_R - F_L).
   const double mc_d = params_.chassis_mass * params_.com_offset;
+  return { (force_r + force_l + mc_d * omega * omega) / effective_mass_,                       // eq 14
+           (track / 2.0 * (force_r - force_l) - mc_d * omega * v) / effective_inertia_ };     // eq 15
+}
+
+DiffDriveModel::Vector DiffDriveModel::derivative(const Vector& s) const
+{
+  const double v = s[kV];
+  const double omega = s[kOmega];
+  const WheelSpeeds wheels = wheelSpeedsFromBody({ v, omega }, params_.wheel_radius, params_.wheel_separation);
+  const Eigen::Vector2d accel = accelerations(v, omega);
 
   Vector ds;
-  ds[kX] = v * std::cos(s[kPhi]);                                               // eq 1
-  ds[kY] = v * std::sin(s[kPhi]);                                               // eq 1
-  ds[kPhi] = omega;                                                             // eq 1
-  ds[kV] = (force_r + force_l + mc_d * omega * omega) / effective_mass_;        // eq 14
-  ds[kOmega] = (track / 2.0 * (force_r - force_l) - mc_d * omega * v) / effective_inertia_;  // eq 15
+  ds[kX] = v * std::cos(s[kPhi]);  // eq 1
+  ds[kY] = v * std::sin(s[kPhi]);  // eq 1
+  ds[kPhi] = omega;                // eq 1
+  ds[kV] = accel[0];
+  ds[kOmega] = accel[1];
   ds[kThetaR] = wheels.right;
   ds[kThetaL] = wheels.left;
   return ds;
+}
+
+bool DiffDriveModel::stepVelocities(double dt)
+{
+  if (!std::isfinite(dt) || dt <= 0.0)
+  {
+    return false;
+  }
+  const Eigen::Vector2d next = rk4Step([this](const Eigen::Vector2d& s) { return accelerations(s[0], s[1]); },
+                                       Eigen::Vector2d(state_.v, state_.omega), dt);
+  state_.v = next[0];
+  state_.omega = next[1];
+  return true;
 }
 
 bool DiffDriveModel::step(double dt)

@@ -146,7 +146,8 @@ public:
       return false;
     }
     const ModelState initial = stateAt(data_.samples.front(), p[l.v0], p[l.w0]);
-    out = replay(params, data_, initial, options_.max_step);
+    // The fit needs v, omega (and the forces) alone.
+    out = replay(params, data_, initial, options_.max_step, false);
     ++replays_;
     return true;
   }
@@ -648,7 +649,7 @@ Groups groupsOf(const ModelParams& p)
 }
 
 std::vector<Prediction> replay(const ModelParams& params, const RunData& data, const ModelState& initial,
-                               double max_step)
+                               double max_step, bool pose)
 {
   std::vector<Prediction> out;
   if (data.samples.empty())
@@ -683,7 +684,14 @@ std::vector<Prediction> replay(const ModelParams& params, const RunData& data, c
       const double dt = span / steps;
       for (int i = 0; i < steps; ++i)
       {
-        model.step(dt);
+        if (pose)
+        {
+          model.step(dt);
+        }
+        else
+        {
+          model.stepVelocities(dt);
+        }
       }
       t = next;
     }

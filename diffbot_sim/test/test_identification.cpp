@@ -282,5 +282,27 @@ TEST(Identification, BadRunsFailWithOneLine)
   EXPECT_NE(result.error.find("effort"), std::string::npos) << result.error;
 }
 
+TEST(Identification, VelocityOnlyStepsGiveTheSameVelocities)
+{
+  // The fit replays v, omega alone (DiffDriveModel::stepVelocities): the same numbers as step().
+  const ModelParams p = test::comAheadRobot();
+  DiffDriveModel full(p);
+  DiffDriveModel fast(p);
+  constexpr double kStep = 1.0e-3;       // [s]
+  constexpr int kSteps = 500;            // [-]
+  const WheelSpeeds ref{ 8.0, -3.0 };    // saturating, turning [rad/s]
+  full.setWheelReferences(ref);
+  fast.setWheelReferences(ref);
+  for (int i = 0; i < kSteps; ++i)
+  {
+    ASSERT_TRUE(full.step(kStep));
+    ASSERT_TRUE(fast.stepVelocities(kStep));
+  }
+  EXPECT_EQ(full.state().v, fast.state().v);
+  EXPECT_EQ(full.state().omega, fast.state().omega);
+  EXPECT_EQ(fast.state().x, 0.0);
+  EXPECT_FALSE(fast.stepVelocities(0.0));
+}
+
 }  // namespace
 }  // namespace diffbot_sim

@@ -65,6 +65,20 @@ public:
    */
   bool step(double dt);
 
+  /**
+   * \brief Advances only v and omega by one RK4 step (pose and wheel angles stay): the same v,
+   *        omega as step(), for replays that need the velocities alone.
+   * \param dt step [s], must be positive and finite (otherwise nothing happens and false is returned)
+   */
+  bool stepVelocities(double dt);
+
+  /**
+   * \brief dv/dt and domega/dt at a body velocity with the current references (eq 14-16).
+   * \param v [m/s] \param omega [rad/s]
+   * \return [dv/dt [m/s^2], domega/dt [rad/s^2]]
+   */
+  Eigen::Vector2d accelerations(double v, double omega) const;
+
   /// \brief Current state.
   const ModelState& state() const { return state_; }
 

@@ -100,10 +100,11 @@ struct Prediction
  * \param data the run (references before the first sample set the initial reference)
  * \param initial state at the first sample's time
  * \param max_step largest integration step [s]
+ * \param pose false: integrate v, omega alone (the same values; pose and wheel angles stay at `initial`)
  * \return one prediction per sample
  */
 std::vector<Prediction> replay(const ModelParams& params, const RunData& data, const ModelState& initial,
-                               double max_step = kDefaultMaxStep);
+                               double max_step = kDefaultMaxStep, bool pose = true);
 
 /// \brief How the absolute scale is fixed.
 enum class Scale
