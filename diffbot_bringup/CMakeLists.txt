@@ -49,8 +49,10 @@ include_directories(${catkin_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
 include_directories(include)
 
 # ROS-free part of the scenario runner: scenario YAML, goal and summary CSV files, summary metrics
-# (eq 2-3 and angle wrapping from the header-only diffbot_msgs/planar.h).
-add_library(${PROJECT_NAME}_scenario STATIC src/scenario_runner_core.cpp)
+# (eq 2-3 and angle wrapping from the header-only diffbot_msgs/planar.h), the stamp-aligned row
+# recorder and the goal sequencing.
+add_library(${PROJECT_NAME}_scenario STATIC src/scenario_runner_core.cpp src/scenario_runner_recorder.cpp
+  src/scenario_runner_sequencer.cpp)
 target_link_libraries(${PROJECT_NAME}_scenario ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_scenario ${catkin_EXPORTED_TARGETS})
 
@@ -121,6 +123,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(scenario_core_test test/scenario_core_test.cpp)
   target_link_libraries(scenario_core_test ${PROJECT_NAME}_scenario)
   target_compile_definitions(scenario_core_test PRIVATE DIFFBOT_BRINGUP_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  # ROS-free: the row recorder (stamp alignment) and the goal sequencing of the runner.
+  catkin_add_gtest(scenario_recorder_test test/scenario_recorder_test.cpp)
+  target_link_libraries(scenario_recorder_test ${PROJECT_NAME}_scenario)
+  catkin_add_gtest(scenario_sequencer_test test/scenario_sequencer_test.cpp)
+  target_link_libraries(scenario_sequencer_test ${PROJECT_NAME}_scenario)
 
   # four_points.launch in a namespace: all four goals reached, CSV headers and columns.
   add_rostest_gtest(scenario_four_points_test test/scenario_four_points.test test/scenario_four_points_test.cpp)
