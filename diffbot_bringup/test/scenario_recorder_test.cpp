@@ -392,3 +392,9 @@ TEST(TimeArithmetic, stampPrintsAsRosTime)
 
 }  // namespace
 }  // namespace diffbot_bringup
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -517,3 +517,9 @@ TEST(StartPose, controllerOnTheStart)
 
 }  // namespace
 }  // namespace diffbot_bringup
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
