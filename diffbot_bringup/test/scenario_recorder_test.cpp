@@ -121,17 +121,29 @@ TEST(RowRecorder, rowWaitsUntilEveryTopicReachesItsStampUnlessTheGoalIsClosing)
   recorder.addCommand(100 * kMs, { 1.0, 1.0 });
   recorder.addOdom(odomAt(110 * kMs));
   recorder.flushRows(false);
-  recorder.setEnd(110 * kMs);
-  EXPECT_FALSE(recorder.rowsCompleteUpToEnd());
-  recorder.addJoints(100 * kMs, { 1.0, 1.0 });  // row 100 is complete now, row 110 is not
+  EXPECT_EQ(recorder.rowCount(), 0u) << "no joint states of 100 ms yet";
+  recorder.addJoints(100 * kMs, { 1.0, 1.0 });
   recorder.flushRows(false);
-  EXPECT_FALSE(recorder.rowsCompleteUpToEnd()) << "no command, state or joint states of 110 ms yet";
-  recorder.flushRows(true);  // closing: row 110 with the command and state of 100 ms
+  EXPECT_EQ(recorder.rowCount(), 1u);
+  recorder.addState(stateAt(110 * kMs, 0.8));
+  recorder.addJoints(110 * kMs, { 1.0, 1.0 });
+  recorder.flushRows(false);
+  EXPECT_EQ(recorder.rowCount(), 1u) << "the command of 110 ms is missing";
+  recorder.addCommand(110 * kMs, { 5.0, 5.0 });  // late, but the row of 110 ms is its
+  recorder.flushRows(false);
+  EXPECT_EQ(recorder.rowCount(), 2u);
+  recorder.addOdom(odomAt(120 * kMs));
+  recorder.setEnd(120 * kMs);
+  recorder.flushRows(false);
+  EXPECT_FALSE(recorder.rowsCompleteUpToEnd()) << "nothing of 120 ms but the odometry";
+  recorder.flushRows(true);  // closing: row 120 with the command and state of 110 ms
   const std::vector<Sample> samples = finish(recorder);
-  ASSERT_EQ(samples.size(), 2u);
-  EXPECT_EQ(samples[1].t, durationToSec(10 * kMs));
-  EXPECT_EQ(samples[1].wheel_ref_right, 1.0);
-  EXPECT_EQ(samples[1].rho, 1.0);
+  ASSERT_EQ(samples.size(), 3u);
+  EXPECT_EQ(samples[1].wheel_ref_right, 5.0);
+  EXPECT_EQ(samples[1].rho, 0.8);
+  EXPECT_EQ(samples[2].t, durationToSec(20 * kMs));
+  EXPECT_EQ(samples[2].wheel_ref_right, 5.0);
+  EXPECT_EQ(samples[2].rho, 0.8);
 }
 
 TEST(RowRecorder, missingCommandGivesZeroReferencesAndAStateOfNoGoalGivesNaN)

@@ -128,6 +128,8 @@ public:
    * \param closing write every row up to end() with what has arrived, ready or not
    */
   void flushRows(bool closing);
+  /// \brief Rows flushed so far for the goal being run [rows].
+  size_t rowCount() const { return samples_.size(); }
   /// \brief True when every row up to end() is ready (messages with stamps >= end arrived).
   bool rowsCompleteUpToEnd() const;
   /**
