@@ -48,6 +48,22 @@ ControllerStatus statusOf(uint8_t status)
   }
 }
 
+ros::console::Level rosLevel(LogLevel level)
+{
+  switch (level)
+  {
+    case LogLevel::kDebug:
+      return ros::console::levels::Debug;
+    case LogLevel::kInfo:
+      return ros::console::levels::Info;
+    case LogLevel::kWarn:
+      return ros::console::levels::Warn;
+    case LogLevel::kError:
+      break;
+  }
+  return ros::console::levels::Error;
+}
+
 int64_t stampNs(const ros::Time& stamp)
 {
   return static_cast<int64_t>(stamp.toNSec());
@@ -284,21 +300,7 @@ void ScenarioRunner::execute(GoalSequencer& sequencer, const ScenarioGoal& goal,
         break;
       }
       case SequencerAction::Kind::kLog:
-        switch (action.level)
-        {
-          case LogLevel::kDebug:
-            ROS_DEBUG_STREAM("scenario_runner: " << action.text);
-            break;
-          case LogLevel::kInfo:
-            ROS_INFO_STREAM("scenario_runner: " << action.text);
-            break;
-          case LogLevel::kWarn:
-            ROS_WARN_STREAM("scenario_runner: " << action.text);
-            break;
-          case LogLevel::kError:
-            ROS_ERROR_STREAM("scenario_runner: " << action.text);
-            break;
-        }
+        ROS_LOG_STREAM(rosLevel(action.level), ROSCONSOLE_DEFAULT_NAME, "scenario_runner: " << action.text);
         break;
     }
   }

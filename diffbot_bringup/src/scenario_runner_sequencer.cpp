@@ -54,6 +54,15 @@ SequencerAction GoalSequencer::log(LogLevel level, const std::string& text)
   return action;
 }
 
+std::vector<SequencerAction> GoalSequencer::warning(const SequencerClock& clock, const std::string& text) const
+{
+  if (!clock.ros_ok)
+  {
+    return {};  // a wait cut short by the shutdown is no news
+  }
+  return { log(LogLevel::kWarn, "goal " + goal_.name + ": " + text) };
+}
+
 void GoalSequencer::enter(Phase phase, const SequencerClock& clock, double timeout)
 {
   phase_ = phase;
@@ -224,14 +233,9 @@ std::vector<SequencerAction> GoalSequencer::tick(const SequencerClock& clock, co
       }
       if (expired)
       {
-        std::vector<SequencerAction> actions;
-        if (clock.ros_ok)
-        {
-          actions.push_back(log(LogLevel::kWarn, "goal " + goal_.name + ": no controller_state reporting it reached within " +
-                                                     formatNumber(kFlushTimeout) + " s; time_to_reach from the action result"));
-        }
         closeRows(clock);
-        return actions;
+        return warning(clock, "no controller_state reporting it reached within " + formatNumber(kFlushTimeout) +
+                                  " s; time_to_reach from the action result");
       }
       return {};
 
@@ -243,14 +247,8 @@ std::vector<SequencerAction> GoalSequencer::tick(const SequencerClock& clock, co
       }
       if (expired)
       {
-        std::vector<SequencerAction> actions;
-        if (clock.ros_ok)
-        {
-          actions.push_back(log(LogLevel::kWarn, "goal " + goal_.name + ": the controller did not confirm the cancel within " +
-                                                     formatNumber(kCancelTimeout) + " s"));
-        }
         closeRows(clock);
-        return actions;
+        return warning(clock, "the controller did not confirm the cancel within " + formatNumber(kCancelTimeout) + " s");
       }
       return {};
 
@@ -262,13 +260,9 @@ std::vector<SequencerAction> GoalSequencer::tick(const SequencerClock& clock, co
       }
       if (expired)
       {
-        std::vector<SequencerAction> actions;
-        if (clock.ros_ok)
-        {
-          actions.push_back(log(LogLevel::kWarn, "goal " + goal_.name + ": the messages completing the rows up to " +
-                                                     formatStamp(*recorder_.end()) + " s did not arrive within " +
-                                                     formatNumber(kFlushTimeout) + " s; the last rows use what arrived"));
-        }
+        std::vector<SequencerAction> actions =
+            warning(clock, "the messages completing the rows up to " + formatStamp(*recorder_.end()) +
+                               " s did not arrive within " + formatNumber(kFlushTimeout) + " s; the last rows use what arrived");
         const std::vector<SequencerAction> rest = finish();
         actions.insert(actions.end(), rest.begin(), rest.end());
         return actions;

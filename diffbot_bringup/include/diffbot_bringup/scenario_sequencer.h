@@ -188,6 +188,8 @@ private:
   std::vector<SequencerAction> finish();
   /// A kLog action.
   static SequencerAction log(LogLevel level, const std::string& text);
+  /// A warning about this goal for a wait that ran out; none once ROS shuts down.
+  std::vector<SequencerAction> warning(const SequencerClock& clock, const std::string& text) const;
   /// Enters a phase whose wait ends at wall + timeout [s].
   void enter(Phase phase, const SequencerClock& clock, double timeout);
 
