@@ -79,7 +79,10 @@ install(DIRECTORY config launch rviz urdf
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  include_directories(test)
+  # diffbot_testing: the header-only test kit the rostests share (waits, goals, watches, the fake
+  # world, the rostest main); test/: this package's own helpers (scenario CSVs and runs).
+  find_package(diffbot_testing REQUIRED)
+  include_directories(test ${diffbot_testing_INCLUDE_DIRS})
 
   # Simulator integration tests.
   add_rostest_gtest(sim_integration_test test/sim_integration.test test/sim_integration_test.cpp)

@@ -35,6 +35,7 @@
   <exec_depend>ffmpeg</exec_depend>
   <exec_depend>imagemagick</exec_depend>
   <exec_depend>xvfb</exec_depend>
+  <test_depend>diffbot_testing</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>

@@ -133,8 +133,13 @@ if(CATKIN_ENABLE_TESTING)
     message(STATUS "diffbot_sim not in the workspace: test_closed_loop_model is not built")
   endif()
 
-  # The node alone against a fake clock and odometry published by the test.
+  # The rostests below share diffbot_testing, the header-only test kit (waits, goals, the fake world,
+  # the rostest main).
   find_package(rostest REQUIRED)
+  find_package(diffbot_testing REQUIRED)
+  include_directories(${diffbot_testing_INCLUDE_DIRS})
+
+  # The node alone against a fake clock and odometry published by the test.
   add_rostest_gtest(test_posture_controller_node test/posture_controller_node.test
     test/test_posture_controller_node.cpp
   )

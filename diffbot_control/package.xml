@@ -23,6 +23,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>tf2_ros</depend>
   <test_depend>diffbot_sim</test_depend>
+  <test_depend>diffbot_testing</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>

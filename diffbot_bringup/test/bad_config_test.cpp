@@ -11,14 +11,15 @@
 #include <sstream>
 #include <string>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/node_run.h"
 
 namespace
 {
-using diffbot_test::errorLines;
-using diffbot_test::kTimeoutExitCode;
-using diffbot_test::NodeOutcome;
-using diffbot_test::runNode;
+using diffbot_testing::errorLines;
+using diffbot_testing::kTimeoutExitCode;
+using diffbot_testing::NodeOutcome;
+using diffbot_testing::runNode;
 
 struct BadCase
 {
@@ -105,10 +106,4 @@ INSTANTIATE_TEST_SUITE_P(Controller, BadConfig,
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "bad_config_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("bad_config_test")

@@ -34,17 +34,23 @@
 #include <string>
 #include <vector>
 
-#include "base_watch.h"
-#include "ros_fixture.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/node_run.h"
+#include "diffbot_testing/odometry.h"
+#include "diffbot_testing/wait.h"
+#include "diffbot_testing/watch.h"
 
 namespace
 {
 using diffbot_msgs::ControllerState;
-using diffbot_test::CommandDiagnostics;
-using diffbot_test::GoalWatch;
-using diffbot_test::Latest;
-using diffbot_test::makeGoal;
-using diffbot_test::waitFor;
+using diffbot_testing::CommandDiagnostics;
+using diffbot_testing::GoalWatch;
+using diffbot_testing::Latest;
+using diffbot_testing::makeGoal;
+using diffbot_testing::resetToOrigin;
+using diffbot_testing::waitFor;
 using GoToPoseClient = actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>;
 using GoalState = actionlib::SimpleClientGoalState;
 
@@ -65,11 +71,6 @@ const Point kPaperPoints[] = {
   { "A", -0.1, 0.1, true }, { "B", 0.1, 0.1, false }, { "C", 0.1, -0.1, true }, { "D", -0.1, -0.1, false }
 };
 
-double yawOf(const nav_msgs::Odometry& odom)
-{
-  return tf2::getYaw(odom.pose.pose.orientation);
-}
-
 class CmdVelOutput : public ::testing::Test
 {
 protected:
@@ -86,8 +87,8 @@ protected:
         watch_first_v_ = false;
       }
     });
-    ASSERT_TRUE(odom_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no odom from diffbot_sim";
-    ASSERT_TRUE(state_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no controller_state";
+    ASSERT_TRUE(odom_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no odom from diffbot_sim";
+    ASSERT_TRUE(state_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no controller_state";
     ASSERT_TRUE(waitFor([&] { return goal_pub_.getNumSubscribers() > 0 && cmd_vel_sub_.getNumPublishers() > 0 &&
                                      goals_.connected(); },
                         kWallTimeout))
@@ -113,37 +114,13 @@ protected:
   }
 
   /// The robot back at the origin, at rest, and the controller has seen it there.
-  void resetRobot()
-  {
-    std_srvs::Empty srv;
-    ASSERT_TRUE(reset_.call(srv));
-    ASSERT_TRUE(waitFor([&] { return diffbot_test::atOriginAtRest(*odom_.get(), kStartTolerance, kStoppedSpeed); },
-                        kWallTimeout))
-        << "the robot did not come back to the origin";
-    // ... and the controller has seen it there.
-    ASSERT_TRUE(waitFor([&] { return diffbot_test::controllerSeesOrigin(*state_.get(), kStartTolerance); },
-                        kWallTimeout))
-        << "the controller did not see the robot at the origin";
-  }
+  void resetRobot() { resetToOrigin(reset_, odom_, state_, kStartTolerance, kStoppedSpeed, kWallTimeout); }
 
   /// Waits until the robot is at rest, then checks the odometry against the goal and the tolerances.
   void expectAtRestAt(double x, double y, double yaw, const std::string& what)
   {
-    ASSERT_TRUE(waitFor(
-        [&] {
-          const auto odom = odom_.get();
-          return std::abs(odom->twist.twist.linear.x) < kStoppedSpeed &&
-                 std::abs(odom->twist.twist.angular.z) < kStoppedSpeed;
-        },
-        kWallTimeout))
-        << what << ": the robot does not stop";
-    const auto odom = odom_.get();
-    const double position_error = std::hypot(odom->pose.pose.position.x - x, odom->pose.pose.position.y - y);
-    const double yaw_error = std::remainder(yaw - yawOf(*odom), 2.0 * M_PI);
-    std::printf("%s: at rest with position error %.5f m, yaw error %.5f rad\n", what.c_str(), position_error,
-                yaw_error);
-    EXPECT_LT(position_error, xy_tolerance_) << what;
-    EXPECT_LT(std::abs(yaw_error), yaw_tolerance_) << what;
+    diffbot_testing::expectAtRestAt(odom_, x, y, yaw, { xy_tolerance_, yaw_tolerance_, kStoppedSpeed, kWallTimeout },
+                                    what);
   }
 
   /// Checks a go_to_pose result of a reached goal.
@@ -254,10 +231,10 @@ TEST_F(CmdVelOutput, FourPaperPointsThroughCmdVel)
 
 // ---- ~output cmd_vel with lockstep: refused at start ----------------------------------------
 
-using diffbot_test::errorLines;
-using diffbot_test::kTimeoutExitCode;
-using diffbot_test::NodeOutcome;
-using diffbot_test::runNode;
+using diffbot_testing::errorLines;
+using diffbot_testing::kTimeoutExitCode;
+using diffbot_testing::NodeOutcome;
+using diffbot_testing::runNode;
 
 TEST(CmdVelRefusal, LockstepWithCmdVelOutputExitsAtStart)
 {
@@ -287,10 +264,4 @@ TEST(CmdVelRefusal, LockstepWithCmdVelOutputExitsAtStart)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "cmd_vel_output_test");
-  ros::NodeHandle nh;  // keeps the node up between the tests
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("cmd_vel_output_test")

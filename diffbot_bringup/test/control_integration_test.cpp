@@ -23,14 +23,22 @@
 #include <memory>
 #include <string>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/odometry.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
 
 using diffbot_msgs::ControllerState;
-using diffbot_test::Latest;
-using diffbot_test::waitFor;
+using diffbot_testing::Latest;
+using diffbot_testing::makeActionGoal;
+using diffbot_testing::makeGoal;
+using diffbot_testing::resetToOrigin;
+using diffbot_testing::waitFor;
+using diffbot_testing::yawOf;
 using GoToPoseClient = actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>;
 using GoalState = actionlib::SimpleClientGoalState;
 
@@ -50,25 +58,6 @@ struct Point
 };
 const Point kPaperPoints[] = { { "A", -0.1, 0.1 }, { "B", 0.1, 0.1 }, { "C", 0.1, -0.1 }, { "D", -0.1, -0.1 } };
 
-double yawOf(const geometry_msgs::Quaternion& q)
-{
-  return tf2::getYaw(q);
-}
-
-double wrap(double angle)
-{
-  return std::remainder(angle, 2.0 * M_PI);
-}
-
-using diffbot_test::makeGoal;
-
-diffbot_msgs::GoToPoseGoal makeActionGoal(const geometry_msgs::PoseStamped& pose)
-{
-  diffbot_msgs::GoToPoseGoal goal;
-  goal.target_pose = pose;
-  return goal;
-}
-
 bool contains(const std::string& text, const std::string& word)
 {
   return text.find(word) != std::string::npos;
@@ -82,8 +71,8 @@ protected:
     ASSERT_TRUE(nh_.getParam("xy_tolerance", xy_tolerance_));
     ASSERT_TRUE(nh_.getParam("yaw_tolerance", yaw_tolerance_));
     goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("goal", 10);
-    ASSERT_TRUE(odom_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no odom from diffbot_sim";
-    ASSERT_TRUE(state_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no controller_state";
+    ASSERT_TRUE(odom_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no odom from diffbot_sim";
+    ASSERT_TRUE(state_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no controller_state";
     ASSERT_TRUE(waitFor([&] { return goal_pub_.getNumSubscribers() > 0; }, kWallTimeout));
     // Sim time is valid now (odometry arrived): the action clients can be built.
     main_client_ = std::make_unique<GoToPoseClient>("go_to_pose", false);
@@ -99,8 +88,7 @@ protected:
     goal_frame.child_frame_id = "goal_frame";
     goal_frame.transform.translation.x = 0.05;
     goal_frame.transform.translation.y = -0.05;
-    goal_frame.transform.rotation.z = std::sin(M_PI / 4.0);
-    goal_frame.transform.rotation.w = std::cos(M_PI / 4.0);
+    goal_frame.transform.rotation = diffbot_testing::yawQuaternion(M_PI / 2.0);
     static_broadcaster_.sendTransform(goal_frame);
     state_.onMessage([this](const ControllerState& s) {
       if (watch_first_v_ && s.status == ControllerState::ACTIVE && goalIs(s, watch_x_, watch_y_, kGoalMatch))
@@ -111,19 +99,8 @@ protected:
     });
   }
 
-  /// The robot back at the origin, at rest.
-  void resetRobot()
-  {
-    std_srvs::Empty srv;
-    ASSERT_TRUE(reset_.call(srv));
-    ASSERT_TRUE(waitFor([&] { return diffbot_test::atOriginAtRest(*odom_.get(), kStartTolerance, kStoppedSpeed); },
-                        kWallTimeout))
-        << "the robot did not come back to the origin";
-    // ... and the controller has seen it there.
-    ASSERT_TRUE(waitFor([&] { return diffbot_test::controllerSeesOrigin(*state_.get(), kStartTolerance); },
-                        kWallTimeout))
-        << "the controller did not see the robot at the origin";
-  }
+  /// The robot back at the origin, at rest, and the controller has seen it there.
+  void resetRobot() { resetToOrigin(reset_, odom_, state_, kStartTolerance, kStoppedSpeed, kWallTimeout); }
 
   static bool goalIs(const ControllerState& s, double x, double y, double tolerance)
   {
@@ -139,21 +116,8 @@ protected:
   /// Waits until the robot is at rest, then checks the odometry against the goal and the tolerances.
   void expectAtRestAt(double x, double y, double yaw, const std::string& what)
   {
-    ASSERT_TRUE(waitFor(
-        [&] {
-          const auto odom = odom_.get();
-          return std::abs(odom->twist.twist.linear.x) < kStoppedSpeed &&
-                 std::abs(odom->twist.twist.angular.z) < kStoppedSpeed;
-        },
-        kWallTimeout))
-        << what << ": the robot does not stop";
-    const auto odom = odom_.get();
-    const double position_error = std::hypot(odom->pose.pose.position.x - x, odom->pose.pose.position.y - y);
-    const double yaw_error = wrap(yaw - yawOf(odom->pose.pose.orientation));
-    std::printf("%s: at rest with position error %.5f m, yaw error %.5f rad\n", what.c_str(), position_error,
-                yaw_error);
-    EXPECT_LT(position_error, xy_tolerance_) << what;
-    EXPECT_LT(std::abs(yaw_error), yaw_tolerance_) << what;
+    diffbot_testing::expectAtRestAt(odom_, x, y, yaw, { xy_tolerance_, yaw_tolerance_, kStoppedSpeed, kWallTimeout },
+                                    what);
   }
 
   /// Sends a topic goal and waits until controller_state reports it REACHED.
@@ -245,7 +209,7 @@ TEST_F(ControlIntegration, InvalidGoalsAreRefusedWhileAValidOneRuns)
   for (const auto& bad : { nan_goal, tilted })
   {
     goal_pub_.publish(bad);
-    ASSERT_TRUE(diffbot_test::waitForSimTime(kReactionTime, kWallTimeout));
+    ASSERT_TRUE(diffbot_testing::waitForSimTime(kReactionTime, kWallTimeout));
     EXPECT_TRUE(mainRunsOn());
   }
 
@@ -299,10 +263,4 @@ TEST_F(ControlIntegration, GoalsInOtherFramesAreBroughtIntoOdom)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "control_integration_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("control_integration_test")

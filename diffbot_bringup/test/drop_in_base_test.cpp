@@ -30,19 +30,24 @@
 #include <set>
 #include <string>
 
-#include "base_watch.h"
-#include "ros_fixture.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/odometry.h"
+#include "diffbot_testing/wait.h"
+#include "diffbot_testing/watch.h"
 
 namespace
 {
-using diffbot_test::CommandDiagnostics;
-using diffbot_test::GoalWatch;
-using diffbot_test::Latest;
-using diffbot_test::LogWatch;
-using diffbot_test::makeGoal;
-using diffbot_test::poseEstimate;
-using diffbot_test::waitFor;
-using diffbot_test::waitForSimTime;
+using diffbot_testing::CommandDiagnostics;
+using diffbot_testing::GoalWatch;
+using diffbot_testing::Latest;
+using diffbot_testing::LogWatch;
+using diffbot_testing::makeGoal;
+using diffbot_testing::poseEstimate;
+using diffbot_testing::waitFor;
+using diffbot_testing::waitForSimTime;
+using diffbot_testing::yawOf;
 using MoveBaseClient = actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>;
 using GoalState = actionlib::SimpleClientGoalState;
 
@@ -66,10 +71,6 @@ constexpr double kRestSpeed = 1e-6;            ///< at rest after a teleport or 
 constexpr size_t kOdomAfterRefusal = 10;       ///< odometry messages that must still show the old pose [-]
 constexpr char kConflictText[] = "come from more than one node";  ///< diffbot_sim/src/sim_robot.cpp
 
-double yawOf(const nav_msgs::Odometry& odom)
-{
-  return tf2::getYaw(odom.pose.pose.orientation);
-}
 
 class DropInBase : public ::testing::Test
 {
@@ -83,14 +84,14 @@ protected:
     goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("goal", 10);
     cancel_pub_ = nh_.advertise<actionlib_msgs::GoalID>("go_to_pose/cancel", 10);
     pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("initialpose", 10);
-    ASSERT_TRUE(odom_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no odom";
+    ASSERT_TRUE(odom_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no odom";
     ASSERT_TRUE(waitFor(
         [&] {
           return cmd_vel_pub_.getNumSubscribers() > 0 && goal_pub_.getNumSubscribers() > 0 &&
                  cancel_pub_.getNumSubscribers() > 0 && pose_pub_.getNumSubscribers() > 0 &&
                  wheel_cmd_.publishers() > 0 && goals_.connected();
         },
-        diffbot_test::kStartupTimeout))
+        diffbot_testing::kStartupTimeout))
         << "simulator and controller not connected to the test";
     reset_ = nh_.serviceClient<std_srvs::Empty>("reset");
     ASSERT_TRUE(reset_.waitForExistence(ros::Duration(kWallTimeout)));
@@ -114,10 +115,7 @@ protected:
   bool at(double x, double y, double yaw) const
   {
     const auto odom = odom_.get();
-    return odom && std::abs(odom->pose.pose.position.x - x) < kPoseTolerance &&
-           std::abs(odom->pose.pose.position.y - y) < kPoseTolerance &&
-           std::abs(std::remainder(yawOf(*odom) - yaw, 2.0 * M_PI)) < kPoseTolerance &&
-           std::abs(odom->twist.twist.linear.x) < kRestSpeed && std::abs(odom->twist.twist.angular.z) < kRestSpeed;
+    return odom && diffbot_testing::atRestAt(*odom, x, y, yaw, kPoseTolerance, kRestSpeed);
   }
 
   bool moving() const
@@ -181,7 +179,7 @@ protected:
     ASSERT_TRUE(waitFor([&] { return goals_.result(id) != nullptr; }, kWallTimeout))
         << what << ": no result in go_to_pose/result for goal " << id;
     const auto* result = goals_.result(id);
-    EXPECT_TRUE(diffbot_test::cancelled(result->status.status))
+    EXPECT_TRUE(diffbot_testing::cancelled(result->status.status))
         << what << ": status " << static_cast<int>(result->status.status) << " (" << result->status.text << ")";
     EXPECT_FALSE(result->result.reached) << what;
 
@@ -310,10 +308,4 @@ TEST_F(DropInBase, PoseEstimateTeleportsAndANanOneIsRefused)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "drop_in_base_test");
-  ros::NodeHandle nh;  // keeps the node up between the tests
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("drop_in_base_test")

@@ -20,15 +20,17 @@
 #include <string>
 #include <vector>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 #include "scenario_csv.h"
 
 namespace
 {
 
-using diffbot_test::kStartupTimeout;
-using diffbot_test::Latest;
-using diffbot_test::waitFor;
+using diffbot_testing::kStartupTimeout;
+using diffbot_testing::Latest;
+using diffbot_testing::waitFor;
 
 /// Wall-clock deadline for fleet_goals' results (start-up and every goal) [s].
 constexpr double kResultsTimeout = 150.0;
@@ -178,9 +180,4 @@ TEST_F(Fleet, setPoseMovesOnlyItsOwnRobot)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "fleet_test");
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("fleet_test")

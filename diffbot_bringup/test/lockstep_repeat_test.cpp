@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "diffbot_testing/main.h"
 #include "scenario_csv.h"
 #include "scenario_runs.h"
 
@@ -110,9 +111,4 @@ TEST_F(LockstepRepeat, runsGiveByteIdenticalResults)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "lockstep_repeat_test");
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("lockstep_repeat_test")

@@ -28,14 +28,15 @@
 #include <mutex>
 #include <string>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 #include "scenario_csv.h"
 #include "scenario_runs.h"
 
 namespace
 {
 using diffbot_msgs::ControllerState;
-using diffbot_test::waitFor;
+using diffbot_testing::waitFor;
 
 constexpr double kDefaultStallSeconds = 3.0;  ///< how long the controller is stopped [s, wall]
 constexpr double kDefaultRunTimeout = 120.0;  ///< wall deadline of each run [s]
@@ -263,9 +264,4 @@ TEST_F(LockstepStall, ResultsAreBitIdenticalToAnUndisturbedRun)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "lockstep_stall_test");
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("lockstep_stall_test")

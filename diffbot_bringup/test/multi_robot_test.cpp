@@ -12,12 +12,15 @@
 #include <memory>
 #include <string>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
-using diffbot_test::Latest;
-using diffbot_test::waitFor;
+using diffbot_testing::Latest;
+using diffbot_testing::waitFor;
 using Client = actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>;
 
 constexpr double kGoalWallTimeout = 90.0;  ///< deadline for both goals [s, wall]
@@ -66,7 +69,7 @@ TEST(MultiRobot, TwoNamespacedRobotsReachDifferentGoalsAtOnce)
   for (int i = 0; i < 2; ++i)
   {
     diffbot_msgs::GoToPoseGoal goal;
-    goal.target_pose = diffbot_test::makeGoal(robots[i].goal_x, robots[i].goal_y);
+    goal.target_pose = diffbot_testing::makeGoal(robots[i].goal_x, robots[i].goal_y);
     clients[i]->sendGoal(goal);
   }
   ASSERT_TRUE(waitFor([&] { return clients[0]->getState().isDone() && clients[1]->getState().isDone(); },
@@ -97,10 +100,4 @@ TEST(MultiRobot, TwoNamespacedRobotsReachDifferentGoalsAtOnce)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "multi_robot_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("multi_robot_test")

@@ -33,12 +33,18 @@
 #include <string>
 #include <vector>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/sim_time.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
-using diffbot_test::Latest;
-using diffbot_test::waitFor;
+using diffbot_testing::Latest;
+using diffbot_testing::nsFromSeconds;
+using diffbot_testing::timeFromNs;
+using diffbot_testing::waitFor;
 
 constexpr double kWallTimeout = 20.0;        ///< deadline of each condition [s, wall]
 constexpr double kStepWait = 2.0;            ///< deadline of the wait for one expected message [s, wall]
@@ -46,18 +52,6 @@ constexpr int64_t kClockStepNs = 1000000;    ///< the test's clock advances 1 ms
 constexpr double kPollPeriod = 0.0005;       ///< wall pause after a clock step [s]
 constexpr double kStampTolerance = 1e-6;     ///< spacing of follower stamps vs one odom period [s]
 constexpr double kTimeSlack = 1e-9;          ///< slack of "within one period" bounds: 1 ns, a stamp's resolution [s]
-
-ros::Time fromNs(int64_t ns)
-{
-  ros::Time t;
-  t.fromNSec(static_cast<uint64_t>(ns));
-  return t;
-}
-
-int64_t nsOf(double seconds)
-{
-  return std::llround(seconds * 1e9);
-}
 
 bool finiteOdom(const nav_msgs::Odometry& odom)
 {
@@ -99,7 +93,7 @@ public:
   {
     ns_ = ns;
     rosgraph_msgs::Clock clock;
-    clock.clock = fromNs(ns_);
+    clock.clock = timeFromNs(ns_);
     pub_.publish(clock);
     ros::spinOnce();
   }
@@ -198,7 +192,7 @@ protected:
 
 TEST_F(ClockStart, NothingBeforeTheFirstClockThenBothNodesStartWithinOnePeriod)
 {
-  ASSERT_TRUE(waitFor([&] { return nodesUp(); }, diffbot_test::kStartupTimeout))
+  ASSERT_TRUE(waitFor([&] { return nodesUp(); }, diffbot_testing::kStartupTimeout))
       << "the simulator and the controller did not come up: publishers of odom " << odom_.publishers()
       << ", joint_states " << joints_.publishers() << ", wheel_cmd " << wheel_.publishers() << ", controller_state "
       << state_.publishers() << ", go_to_pose/status " << action_status_.publishers();
@@ -222,7 +216,7 @@ TEST_F(ClockStart, NothingBeforeTheFirstClockThenBothNodesStartWithinOnePeriod)
   ros::Publisher goal_pub = nh_.advertise<diffbot_msgs::GoToPoseActionGoal>("go_to_pose/goal", 1, true);
   diffbot_msgs::GoToPoseActionGoal goal;
   goal.goal_id.id = "clock_start";
-  goal.goal.target_pose = diffbot_test::makeGoal(kGoalDistance, 0.0);
+  goal.goal.target_pose = diffbot_testing::makeGoal(kGoalDistance, 0.0);
   goal_pub.publish(goal);
   ASSERT_TRUE(waitFor(
       [&] {
@@ -236,14 +230,14 @@ TEST_F(ClockStart, NothingBeforeTheFirstClockThenBothNodesStartWithinOnePeriod)
 
   // The first /clock, then 1 ms steps. At every odom (control) period the clock is held until the
   // odometry (controller_state) of that time arrived, so a slow machine cannot shift the stamps.
-  const int64_t t0 = nsOf(kFirstClock);
-  const int64_t odom_period = nsOf(1.0 / odom_rate_);
-  const int64_t control_period = nsOf(1.0 / control_rate_);
-  const int64_t end = t0 + nsOf(kStartSpan);
+  const int64_t t0 = nsFromSeconds(kFirstClock);
+  const int64_t odom_period = nsFromSeconds(1.0 / odom_rate_);
+  const int64_t control_period = nsFromSeconds(1.0 / control_rate_);
+  const int64_t end = t0 + nsFromSeconds(kStartSpan);
   clock_.set(t0);
   while (ros::ok() && clock_.ns() <= end)
   {
-    const ros::Time now = fromNs(clock_.ns());
+    const ros::Time now = timeFromNs(clock_.ns());
     if ((clock_.ns() - t0) % odom_period == 0)
     {
       waitFor([&] { return !odom_stamps_.empty() && odom_stamps_.back() >= now; }, kStepWait);
@@ -259,7 +253,7 @@ TEST_F(ClockStart, NothingBeforeTheFirstClockThenBothNodesStartWithinOnePeriod)
     clock_.step();
   }
 
-  const ros::Time first_clock = fromNs(t0);
+  const ros::Time first_clock = timeFromNs(t0);
   ASSERT_FALSE(odom_stamps_.empty()) << "no odometry after the first /clock";
   ASSERT_FALSE(state_stamps_.empty()) << "no controller tick after the first /clock";
   ASSERT_FALSE(wheel_stamps_.empty()) << "no wheel_cmd after the first /clock";
@@ -312,7 +306,7 @@ protected:
           return odom_.publishers() > 0 && tf_.publishers() > 0 && rosout_sub_.getNumPublishers() > 0 &&
                  clock_.reaches({ sim_name_ });
         },
-        diffbot_test::kStartupTimeout))
+        diffbot_testing::kStartupTimeout))
         << "diffbot_sim_node did not come up";
   }
 
@@ -320,16 +314,16 @@ protected:
   /// the odometry of that time arrived.
   void run(int64_t from, int64_t span)
   {
-    const int64_t period = nsOf(1.0 / odom_rate_);
+    const int64_t period = nsFromSeconds(1.0 / odom_rate_);
     clock_.set(from);
-    waitFor([&] { return !odoms_.empty() && odoms_.back().header.stamp + ros::Duration(1.0 / odom_rate_) > fromNs(from); },
+    waitFor([&] { return !odoms_.empty() && odoms_.back().header.stamp + ros::Duration(1.0 / odom_rate_) > timeFromNs(from); },
             kStepWait);
     while (ros::ok() && clock_.ns() < from + span)
     {
       clock_.step();
       if ((clock_.ns() - from) % period == 0)
       {
-        const ros::Time now = fromNs(clock_.ns());
+        const ros::Time now = timeFromNs(clock_.ns());
         waitFor([&] { return !odoms_.empty() && odoms_.back().header.stamp + ros::Duration(1.0 / odom_rate_) > now; },
                 kStepWait);
       }
@@ -397,14 +391,14 @@ protected:
 
 TEST_F(FollowerJump, OdometryAndTfResumeOnTheNewTimelineWithAWarning)
 {
-  const int64_t start = nsOf(kStartClock);
-  const int64_t span = nsOf(kRunSpan);
+  const int64_t start = nsFromSeconds(kStartClock);
+  const int64_t span = nsFromSeconds(kRunSpan);
   const ros::Duration period(1.0 / odom_rate_);
   run(start, span);
   ASSERT_FALSE(odoms_.empty()) << "no odometry on the first timeline";
   ASSERT_FALSE(transforms_.empty()) << "no TF on the first timeline";
   const ros::Time last_before = odoms_.back().header.stamp;
-  EXPECT_GE(last_before, fromNs(start + span) - period) << "the follower fell behind the clock";
+  EXPECT_GE(last_before, timeFromNs(start + span) - period) << "the follower fell behind the clock";
   // The simulator sends each period's TF after its odometry, on another connection: wait for the
   // TF of the last period, so that nothing of the first timeline is still in flight at the jump.
   ASSERT_TRUE(waitFor([&] { return transforms_.back().header.stamp >= last_before; }, kWallTimeout))
@@ -417,13 +411,13 @@ TEST_F(FollowerJump, OdometryAndTfResumeOnTheNewTimelineWithAWarning)
 
   // Back by 100 s, then 1 ms steps up to two odom periods, where the clock is held: by then the
   // follower must have published odometry and TF stamped on the new timeline.
-  const int64_t jump_to = clock_.ns() - nsOf(kJumpBack);
-  const ros::Time new_start = fromNs(jump_to);
+  const int64_t jump_to = clock_.ns() - nsFromSeconds(kJumpBack);
+  const ros::Time new_start = timeFromNs(jump_to);
   const ros::Time resume_deadline = new_start + ros::Duration(kResumePeriods / odom_rate_);
   // Held at the new time until the simulator says it saw the jump, so that it sees it there.
   clock_.set(jump_to);
   EXPECT_TRUE(waitFor([&] { return jumpWarnings() >= 1; }, kWallTimeout)) << "no warning about the jump";
-  while (ros::ok() && fromNs(clock_.ns()) < resume_deadline)
+  while (ros::ok() && timeFromNs(clock_.ns()) < resume_deadline)
   {
     clock_.step();
   }
@@ -456,7 +450,7 @@ TEST_F(FollowerJump, OdometryAndTfResumeOnTheNewTimelineWithAWarning)
   }
   EXPECT_GT(expectIncreasing(odoms_, odom_resume, "odom"), static_cast<size_t>(kRunSpan * odom_rate_ / 2));
   EXPECT_GT(expectIncreasing(transforms_, tf_resume, "TF"), static_cast<size_t>(kRunSpan * odom_rate_ / 2));
-  EXPECT_LT(odoms_.back().header.stamp, fromNs(start)) << "odometry back on the old timeline";
+  EXPECT_LT(odoms_.back().header.stamp, timeFromNs(start)) << "odometry back on the old timeline";
   for (const nav_msgs::Odometry& odom : odoms_)
   {
     EXPECT_TRUE(finiteOdom(odom)) << "non-finite odometry at " << odom.header.stamp;
@@ -470,10 +464,4 @@ TEST_F(FollowerJump, OdometryAndTfResumeOnTheNewTimelineWithAWarning)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "reliability_clock_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("reliability_clock_test")

@@ -18,12 +18,15 @@
 #include <string>
 #include <vector>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
-using diffbot_test::Latest;
-using diffbot_test::waitFor;
+using diffbot_testing::Latest;
+using diffbot_testing::waitFor;
 
 constexpr double kWallTimeout = 60.0;       ///< deadline of each condition [s, wall]
 constexpr int kBurstGoals = 1000;           ///< goals in a burst [-]
@@ -37,7 +40,7 @@ constexpr double kMaxStateRateFactor = 1.5;
 
 geometry_msgs::PoseStamped pose(double x, double y)
 {
-  return diffbot_test::makeGoal(x, y);
+  return diffbot_testing::makeGoal(x, y);
 }
 
 class Faults : public ::testing::Test
@@ -176,10 +179,4 @@ TEST_F(Faults, KilledControllerStopsTheRobotAndItsRespawnTakesTheNextGoal)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "reliability_faults_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("reliability_faults_test")

@@ -9,20 +9,26 @@
 #include <diffbot_msgs/WheelVelocities.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
-#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Clock.h>
 
 #include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <vector>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/fake_world.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/main.h"
 
 namespace
 {
-using diffbot_test::waitFor;
+using diffbot_testing::CommandInput;
+using diffbot_testing::FakeWorld;
+using diffbot_testing::FakeWorldOptions;
+using diffbot_testing::nsFromSeconds;
 
 constexpr double kWallTimeout = 30.0;       ///< deadline of each condition [s, wall]
 constexpr double kStartTime = 1.0;          ///< first /clock the test publishes [s, sim]
@@ -35,6 +41,16 @@ constexpr char kControllerHardwareId[] = "posture_controller";
 constexpr char kStatusTaskSuffix[] = ": controller status";
 
 /// The test's world: /clock and the odometry of a robot at rest, paced in wall time.
+FakeWorldOptions worldOptions()
+{
+  FakeWorldOptions options;
+  options.input = CommandInput::kNone;
+  options.start_ns = nsFromSeconds(kStartTime);
+  options.step_ns = nsFromSeconds(kWorldStep);
+  options.wall_per_step = kWallPerStep;
+  return options;
+}
+
 class OdomLoss : public ::testing::Test
 {
 protected:
@@ -42,14 +58,13 @@ protected:
   {
     ASSERT_TRUE(nh_.getParam("odom_timeout", odom_timeout_));
     ASSERT_TRUE(nh_.getParam("control_rate", control_rate_));
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+    world_.setOdometry(false);
     goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("goal", 10, true);
     wheel_sub_ = nh_.subscribe("wheel_cmd", 1000, &OdomLoss::wheelCallback, this);
     state_sub_ = nh_.subscribe("controller_state", 1000, &OdomLoss::stateCallback, this);
     diagnostics_sub_ = nh_.subscribe("/diagnostics", 100, &OdomLoss::diagnosticsCallback, this);
     ASSERT_TRUE(run([&] {
-      return clock_pub_.getNumSubscribers() > 0 && odom_pub_.getNumSubscribers() > 0 &&
+      return world_.clockPublisher().getNumSubscribers() > 0 && world_.odomPublisher().getNumSubscribers() > 0 &&
              goal_pub_.getNumSubscribers() > 0 && wheel_sub_.getNumPublishers() > 0 &&
              state_sub_.getNumPublishers() > 0 && diagnostics_sub_.getNumPublishers() > 0;
     }))
@@ -59,34 +74,7 @@ protected:
   /// Steps the world (clock, odometry if on) until the condition holds or the wall deadline passes.
   bool run(const std::function<bool()>& condition)
   {
-    ros::WallTime next_step;
-    return waitFor(
-        [&] {
-          if (ros::WallTime::now() >= next_step)
-          {
-            step();
-            next_step = ros::WallTime::now() + ros::WallDuration(kWallPerStep);
-          }
-          return condition();
-        },
-        kWallTimeout);
-  }
-
-  void step()
-  {
-    time_ += kWorldStep;
-    rosgraph_msgs::Clock clock;
-    clock.clock = ros::Time(time_);
-    clock_pub_.publish(clock);
-    if (publish_odom_)
-    {
-      nav_msgs::Odometry odom;
-      odom.header.stamp = clock.clock;
-      odom.header.frame_id = "odom";
-      odom.child_frame_id = "base_link";
-      odom.pose.pose.orientation.w = 1.0;
-      odom_pub_.publish(odom);
-    }
+    return world_.runUntil(condition, std::numeric_limits<double>::infinity(), kWallTimeout);
   }
 
   void wheelCallback(const diffbot_msgs::WheelVelocities& msg)
@@ -158,16 +146,13 @@ protected:
   }
 
   ros::NodeHandle nh_;
-  ros::Publisher clock_pub_;
-  ros::Publisher odom_pub_;
+  FakeWorld world_{ nh_, worldOptions() };
   ros::Publisher goal_pub_;
   ros::Subscriber wheel_sub_;
   ros::Subscriber state_sub_;
   ros::Subscriber diagnostics_sub_;
   double odom_timeout_ = 0.0;
   double control_rate_ = 0.0;
-  double time_ = kStartTime;
-  bool publish_odom_ = false;
 
   std::mutex mutex_;
   std::vector<diffbot_msgs::WheelVelocities> wheels_;
@@ -192,21 +177,21 @@ TEST_F(OdomLoss, ErrorWhileOdometryStopsAndRecoveryWhenItReturns)
   }
 
   // Odometry at rest and a goal ahead: ACTIVE, non-zero commands, diagnostics OK.
-  publish_odom_ = true;
-  const ros::Time odom_start(time_);
-  goal_pub_.publish(diffbot_test::makeGoal(kGoalX, 0.0));
+  world_.setOdometry(true);
+  const ros::Time odom_start = world_.time();
+  goal_pub_.publish(diffbot_testing::makeGoal(kGoalX, 0.0));
   ASSERT_TRUE(run([&] { return stateIs(ControllerState::ACTIVE, odom_start); })) << "the goal was not driven";
-  const ros::Time active(time_);
+  const ros::Time active = world_.time();
   ASSERT_TRUE(run([&] { return diagnosticIs(DiagnosticStatus::OK, active); }))
       << "diagnostics not OK while driving";
   ASSERT_TRUE(drivingAfter(odom_start));
 
   // Odometry stops, the clock runs on.
-  publish_odom_ = false;
-  const ros::Time stop(time_);
+  world_.setOdometry(false);
+  const ros::Time stop = world_.time();
   ASSERT_TRUE(run([&] { return stateIs(ControllerState::ODOM_TIMEOUT, stop); }))
       << "controller_state never reported ODOM_TIMEOUT";
-  const ros::Time timed_out(time_);
+  const ros::Time timed_out = world_.time();
   ASSERT_TRUE(run([&] { return diagnosticIs(DiagnosticStatus::ERROR, timed_out); }))
       << "the controller's diagnostics did not turn ERROR while odometry was stale";
   {
@@ -216,11 +201,11 @@ TEST_F(OdomLoss, ErrorWhileOdometryStopsAndRecoveryWhenItReturns)
   EXPECT_GE((timed_out - stop).toSec(), odom_timeout_) << "ODOM_TIMEOUT before odom_timeout";
 
   // Odometry resumes: recovery by itself.
-  publish_odom_ = true;
-  const ros::Time resume(time_);
+  world_.setOdometry(true);
+  const ros::Time resume = world_.time();
   ASSERT_TRUE(run([&] { return stateIsNot(ControllerState::ODOM_TIMEOUT, resume); }))
       << "ODOM_TIMEOUT did not clear when odometry returned";
-  const ros::Time recovered(time_);
+  const ros::Time recovered = world_.time();
   ASSERT_TRUE(run([&] { return diagnosticIsNot(DiagnosticStatus::ERROR, recovered); }))
       << "diagnostics stayed ERROR after odometry returned";
   ASSERT_TRUE(run([&] { return drivingAfter(resume); })) << "the controller did not drive again";
@@ -253,16 +238,16 @@ TEST_F(OdomLoss, ClockJumpingBackResumesControlWithinTwoPeriods)
   const double control_period = 1.0 / control_rate_;
 
   // Driving on a timeline at 200 s.
-  time_ = kBeforeJump;
-  publish_odom_ = true;
-  goal_pub_.publish(diffbot_test::makeGoal(kGoalX, 0.0));
-  const ros::Time start(time_);
+  world_.setTimeNs(nsFromSeconds(kBeforeJump));
+  world_.setOdometry(true);
+  goal_pub_.publish(diffbot_testing::makeGoal(kGoalX, 0.0));
+  const ros::Time start = world_.time();
   ASSERT_TRUE(run([&] { return stateIs(ControllerState::ACTIVE, start) && drivingAfter(start); }))
       << "the goal was not driven before the jump";
 
   // The clock and the odometry jump back by 100 s: control resumes on the new timeline within
   // two control periods (plus one world step for the odometry to arrive), and drives.
-  time_ = kAfterJump;
+  world_.setTimeNs(nsFromSeconds(kAfterJump));
   const ros::Time jump(kAfterJump);
   const ros::Time deadline(kAfterJump + 2.0 * control_period + kWorldStep);
   ASSERT_TRUE(run([&] {
@@ -290,10 +275,4 @@ TEST_F(OdomLoss, ClockJumpingBackResumesControlWithinTwoPeriods)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "reliability_odom_loss_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("reliability_odom_loss_test")

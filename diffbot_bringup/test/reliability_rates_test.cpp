@@ -16,7 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
@@ -88,12 +90,12 @@ TEST(Rates, HeaderStampsAtTheConfiguredRates)
   Stamps<nav_msgs::Odometry> odom(nh, "odom");
   Stamps<sensor_msgs::JointState> joints(nh, "joint_states");
   Stamps<diffbot_msgs::WheelVelocities> wheels(nh, "wheel_cmd");
-  diffbot_test::Latest<diffbot_msgs::WheelVelocities> first(nh, "wheel_cmd");
-  ASSERT_TRUE(first.waitForCount(1, diffbot_test::kStartupTimeout)) << "no wheel_cmd: controller not running";
+  diffbot_testing::Latest<diffbot_msgs::WheelVelocities> first(nh, "wheel_cmd");
+  ASSERT_TRUE(first.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no wheel_cmd: controller not running";
   odom.record(true);
   joints.record(true);
   wheels.record(true);
-  ASSERT_TRUE(diffbot_test::waitForSimTime(kWindow, kWallTimeout));
+  ASSERT_TRUE(diffbot_testing::waitForSimTime(kWindow, kWallTimeout));
   odom.record(false);
   joints.record(false);
   wheels.record(false);
@@ -104,10 +106,4 @@ TEST(Rates, HeaderStampsAtTheConfiguredRates)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "reliability_rates_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("reliability_rates_test")

@@ -13,7 +13,8 @@
 #include <string>
 #include <system_error>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
 #include "scenario_csv.h"
 
 namespace
@@ -104,7 +105,7 @@ TEST_F(ExitCode, oneWhenAGoalMissesItsTimeLimitAndTheGoalIsCancelled)
 
   // The timed-out goal was cancelled: the controller no longer drives.
   ros::NodeHandle nh;
-  diffbot_test::Latest<diffbot_msgs::ControllerState> state(nh, "controller_state");
+  diffbot_testing::Latest<diffbot_msgs::ControllerState> state(nh, "controller_state");
   ASSERT_TRUE(state.waitForCount(1, kStateTimeout));
   const size_t count = state.count();
   ASSERT_TRUE(state.waitForCount(count + 1, kStateTimeout));
@@ -133,16 +134,5 @@ TEST_F(ExitCode, twoForABadScenarioAndNoStaleSummaryIsLeft)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "scenario_exit_code_test");
-  ros::NodeHandle nh;
-  const int result = RUN_ALL_TESTS();
-  // A failing run keeps its results_dir for inspection; a passing one leaves nothing behind.
-  std::string results_dir;
-  if (result == 0 && ros::NodeHandle("~").getParam("results_dir", results_dir) && !results_dir.empty())
-  {
-    std::error_code ec;
-    std::filesystem::remove_all(results_dir, ec);
-  }
-  return result;
+  return diffbot_testing::runRostests(argc, argv, "scenario_exit_code_test", diffbot_testing::removeResultsDirIfPassed);
 }

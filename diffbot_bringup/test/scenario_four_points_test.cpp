@@ -13,7 +13,8 @@
 #include <vector>
 
 #include "diffbot_bringup/scenario.h"
-#include "ros_fixture.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 #include "scenario_csv.h"
 
 namespace
@@ -107,7 +108,7 @@ protected:
     }
     scenario_error_ = diffbot_bringup::loadScenarioFile(scenario_path_, scenario_);
     const std::string summary = results_dir_ + "/summary.csv";
-    summary_written_ = diffbot_test::waitFor([&] { return std::filesystem::exists(summary); }, kScenarioTimeout);
+    summary_written_ = diffbot_testing::waitFor([&] { return std::filesystem::exists(summary); }, kScenarioTimeout);
     summary_ = diffbot_test::readCsv(summary);
   }
 
@@ -295,16 +296,5 @@ TEST_F(FourPoints, reversesFirstForTheGoalsBehind)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "scenario_four_points_test");
-  ros::NodeHandle nh;
-  const int result = RUN_ALL_TESTS();
-  // A failing run keeps its results_dir for inspection; a passing one leaves nothing behind.
-  std::string results_dir;
-  if (result == 0 && ros::NodeHandle("~").getParam("results_dir", results_dir) && !results_dir.empty())
-  {
-    std::error_code ec;
-    std::filesystem::remove_all(results_dir, ec);
-  }
-  return result;
+  return diffbot_testing::runRostests(argc, argv, "scenario_four_points_test", diffbot_testing::removeResultsDirIfPassed);
 }

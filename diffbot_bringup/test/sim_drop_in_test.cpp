@@ -27,12 +27,18 @@
 #include <string>
 #include <vector>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/odometry.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
-using diffbot_test::Latest;
-using diffbot_test::waitFor;
+using diffbot_testing::Latest;
+using diffbot_testing::poseEstimate;
+using diffbot_testing::waitFor;
+using diffbot_testing::yawOf;
 
 constexpr double kWallTimeout = 30.0;     ///< deadline of each condition [s, wall]
 constexpr double kPoseTolerance = 1e-6;   ///< a teleported or reset pose is exact [m, rad]
@@ -42,25 +48,6 @@ constexpr double kCovarianceTolerance = 1e-12;  ///< relative [-]
 constexpr size_t kOdomWithoutTf = 100;
 constexpr int kCovarianceSide = 6;        ///< nav_msgs/Odometry's 6x6 covariance matrices [-]
 
-double yawOf(const nav_msgs::Odometry& odom)
-{
-  return tf2::getYaw(odom.pose.pose.orientation);
-}
-
-geometry_msgs::PoseWithCovarianceStamped poseEstimate(double x, double y, double yaw, const std::string& frame = "odom")
-{
-  geometry_msgs::PoseWithCovarianceStamped msg;
-  msg.header.frame_id = frame;
-  msg.pose.pose.position.x = x;
-  msg.pose.pose.position.y = y;
-  tf2::Quaternion q;
-  q.setRPY(0.0, 0.0, yaw);
-  msg.pose.pose.orientation.x = q.x();
-  msg.pose.pose.orientation.y = q.y();
-  msg.pose.pose.orientation.z = q.z();
-  msg.pose.pose.orientation.w = q.w();
-  return msg;
-}
 
 class SimDropIn : public ::testing::Test
 {
@@ -87,10 +74,7 @@ protected:
   bool at(double x, double y, double yaw) const
   {
     const auto odom = odom_.get();
-    return odom && std::abs(odom->pose.pose.position.x - x) < kPoseTolerance &&
-           std::abs(odom->pose.pose.position.y - y) < kPoseTolerance &&
-           std::abs(std::remainder(yawOf(*odom) - yaw, 2.0 * M_PI)) < kPoseTolerance &&
-           std::abs(odom->twist.twist.linear.x) < kRestSpeed && std::abs(odom->twist.twist.angular.z) < kRestSpeed;
+    return odom && diffbot_testing::atRestAt(*odom, x, y, yaw, kPoseTolerance, kRestSpeed);
   }
 
   /// Publishes a pose estimate and waits for odometry of count() + margin: true when it was refused.
@@ -199,10 +183,4 @@ TEST_F(SimDropIn, NoTfJointNamesAndCovariancesAsConfigured)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "sim_drop_in_test");
-  ros::NodeHandle nh;  // keeps the node up between the tests
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("sim_drop_in_test")

@@ -19,12 +19,14 @@
 #include <memory>
 #include <vector>
 
-#include "ros_fixture.h"
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
-using diffbot_test::Latest;
-using diffbot_test::waitFor;
+using diffbot_testing::Latest;
+using diffbot_testing::waitFor;
 
 constexpr double kWallTimeout = 20.0;          ///< deadline of each condition [s, wall]
 constexpr double kRateWindow = 2.0;            ///< window of the rate measurement [s, sim]
@@ -60,7 +62,7 @@ protected:
     ASSERT_TRUE(nh_.getParam("command_timeout", command_timeout_));
     wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", 10);
     twist_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
-    ASSERT_TRUE(odom_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no odom from diffbot_sim";
+    ASSERT_TRUE(odom_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no odom from diffbot_sim";
     ASSERT_TRUE(waitFor([&] { return wheel_pub_.getNumSubscribers() > 0 && twist_pub_.getNumSubscribers() > 0; },
                         kWallTimeout));
     // Every test starts at the origin at rest.
@@ -312,7 +314,7 @@ class SimConflict : public SimIntegration
 protected:
   void SetUp() override
   {
-    ASSERT_TRUE(odom_.waitForCount(1, diffbot_test::kStartupTimeout)) << "no odom from diffbot_sim";
+    ASSERT_TRUE(odom_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no odom from diffbot_sim";
     ASSERT_TRUE(nh_.getParam("wheel_radius", wheel_radius_));
     ASSERT_TRUE(nh_.getParam("command_timeout", command_timeout_));
     wheel_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", 10);
@@ -339,10 +341,4 @@ TEST_F(SimConflict, TwoCommandersBrakeUntilOneStops)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "sim_integration_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("sim_integration_test")

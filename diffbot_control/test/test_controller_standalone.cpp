@@ -1,8 +1,8 @@
 // The controller alone drives a kinematic fake base (controller_standalone.test): posture_controller_node
 // as controller.launch runs it for any base (cmd_vel output, wall time, the shipped gains), and this
-// test as the base. The base integrates a unicycle from the latest cmd_vel Twist exactly as received
-// (no clamping: the test checks the limits instead) and publishes nav_msgs/Odometry at 30 Hz of wall
-// time. Its timer, the subscriptions and the action client run on threads of their own, so no wait
+// test as the base. The base, diffbot_testing's fake world on cmd_vel in wall time, integrates a
+// unicycle from the latest cmd_vel Twist exactly as received (no clamping: the test checks the limits
+// instead) and publishes nav_msgs/Odometry at 30 Hz of wall time. Its timer, the subscriptions and the action client run on threads of their own, so no wait
 // here depends on the test thread spinning; every wait is on a condition with a deadline.
 
 #include <actionlib/client/simple_action_client.h>
@@ -14,15 +14,10 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
-#include <tf2/LinearMath/Quaternion.h>
-#include <tf2/utils.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <functional>
 #include <iterator>
@@ -35,6 +30,10 @@
 #include <vector>
 
 #include "diffbot_msgs/planar.h"
+#include "diffbot_testing/fake_world.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
@@ -43,7 +42,12 @@ using diffbot_msgs::ControllerState;
 using diffbot_msgs::planar::Pose2D;
 using diffbot_msgs::planar::wrapAngle;
 using GoToPoseClient = actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>;
-using SteadyClock = std::chrono::steady_clock;
+using diffbot_testing::CommandInput;
+using diffbot_testing::FakeWorld;
+using diffbot_testing::FakeWorldOptions;
+using diffbot_testing::makeActionGoal;
+using diffbot_testing::makeGoal;
+using diffbot_testing::Monitor;
 
 // The fake base's specification; test/fake_base.yaml must hold the same values (checked first), so a
 // limit changed in the controller's configuration alone shows up as a command the base rejects.
@@ -77,7 +81,6 @@ constexpr double kLimitEpsilon = 1.0e-9;       // rounding of a command at its l
 constexpr double kRelativeTolerance = 1.0e-9;  // ratios and scales compared to the law's [-]
 constexpr double kMinForRatio = 1.0e-9;        // |v_law| [m/s] or |omega_law| [rad/s] a ratio is taken of
 constexpr double kSmallAlpha = 1.0e-4;         // below it cos(a) sin(a) / a by its series, as the law [rad]
-constexpr double kStraightArc = 1.0e-9;        // below this |omega dt| the base integrates a straight line [rad]
 constexpr uint32_t kQueueSize = 10000;         // subscriptions: no message of a drive may be dropped
 
 /// The goals through the action, one in each quadrant, each from the origin: x [m], y [m], yaw [rad].
@@ -86,18 +89,6 @@ constexpr std::array<std::array<double, 3>, 4> kQuadrantGoals = {
 };
 /// The goal through the topic, from the origin: x [m], y [m], yaw [rad].
 constexpr std::array<double, 3> kTopicGoal = { 0.2, -0.1, -0.7 };
-
-geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw)
-{
-  geometry_msgs::PoseStamped goal;
-  goal.header.frame_id = "odom";
-  goal.pose.position.x = x;
-  goal.pose.position.y = y;
-  tf2::Quaternion rotation;
-  rotation.setRPY(0.0, 0.0, yaw);
-  goal.pose.orientation = tf2::toMsg(rotation);
-  return goal;
-}
 
 struct TwistRecord
 {
@@ -114,7 +105,21 @@ struct ForwardedGoal
   double y = 0.0;
 };
 
-/// The fake base: a kinematic unicycle driven by cmd_vel, and a recorder of what the controller sends.
+FakeWorldOptions fakeBaseOptions()
+{
+  FakeWorldOptions options;
+  options.input = CommandInput::kCmdVel;
+  options.wheel_radius = kWheelRadius;
+  options.wheel_separation = kWheelSeparation;
+  options.publish_clock = false;
+  options.wall_odom_rate = kOdomRate;
+  options.base_frame = "base_footprint";
+  options.command_queue = kQueueSize;
+  return options;
+}
+
+/// The fake base (the kit's fake world on cmd_vel, in wall time), and a recorder of what the
+/// controller sends.
 class FakeBase
 {
   // First, so it outlives the subscriptions and the timer whose callbacks it holds.
@@ -124,69 +129,46 @@ public:
   FakeBase() : spinner_(1, &queue_)
   {
     nh_.setCallbackQueue(&queue_);
-    last_integration_ = SteadyClock::now();
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
+    world_ = std::make_unique<FakeWorld>(nh_, fakeBaseOptions());
+    world_->onTwist([this](const geometry_msgs::Twist& msg) { twistCallback(msg); });
     goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("goal", 10);
-    cmd_sub_ = nh_.subscribe("cmd_vel", kQueueSize, &FakeBase::cmdCallback, this, ros::TransportHints().tcpNoDelay());
     state_sub_ = nh_.subscribe("controller_state", kQueueSize, &FakeBase::stateCallback, this);
     result_sub_ = nh_.subscribe("go_to_pose/result", kQueueSize, &FakeBase::resultCallback, this);
     action_goal_sub_ = nh_.subscribe("go_to_pose/goal", kQueueSize, &FakeBase::actionGoalCallback, this);
-    odom_timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / kOdomRate), &FakeBase::odomCallback, this);
     spinner_.start();
   }
 
   ~FakeBase()
   {
-    odom_timer_.stop();
     spinner_.stop();
-    cmd_sub_.shutdown();
+    world_.reset();
     state_sub_.shutdown();
     result_sub_.shutdown();
     action_goal_sub_.shutdown();
   }
 
-  /// Waits until `condition` (evaluated under the base's lock) holds or `timeout` [s, wall] passes.
+  /// Waits until `condition` (evaluated under the recorder's lock) holds or `timeout` [s, wall] passes.
   bool waitFor(const std::function<bool()>& condition, double timeout)
   {
-    const auto deadline =
-        SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(timeout));
-    const auto poll = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(kPollPeriod));
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!condition())
-    {
-      const auto now = SteadyClock::now();
-      if (now >= deadline)
-      {
-        return false;
-      }
-      changed_.wait_until(lock, std::min(deadline, now + poll));
-    }
-    return true;
+    return monitor_.waitFor(condition, timeout, kPollPeriod);
   }
 
   /// Puts the base at the origin (only while it stands still).
-  void resetPose()
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    integrateTo(SteadyClock::now());
-    pose_ = Pose2D();
-  }
+  void resetPose() { world_->place(Pose2D()); }
 
-  Pose2D pose()
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    integrateTo(SteadyClock::now());
-    return pose_;
-  }
+  Pose2D pose() { return world_->pose(); }
 
   bool standsStill()
   {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return command_.isZero();
+    const diffbot_msgs::planar::BodyVelocity command = world_->command();
+    return command.v == 0.0 && command.omega == 0.0;
   }
 
-  // Everything below is read and written under mutex_ (waitFor's conditions, or with lock()).
-  std::unique_lock<std::mutex> lock() { return std::unique_lock<std::mutex>(mutex_); }
+  const ros::Publisher& odomPublisher() const { return world_->odomPublisher(); }
+  const ros::Subscriber& cmdSubscriber() const { return world_->commandSubscriber(); }
+
+  // Everything below is read and written under the recorder's lock (waitFor's conditions, or with lock()).
+  std::unique_lock<std::mutex> lock() { return monitor_.lock(); }
 
   std::vector<TwistRecord> twists_;
   std::vector<ControllerState> states_;
@@ -194,83 +176,35 @@ public:
   std::vector<ForwardedGoal> forwarded_;  ///< go_to_pose goals published by another node (the controller)
 
   ros::NodeHandle nh_;
-  ros::Publisher odom_pub_;
   ros::Publisher goal_pub_;
-  ros::Subscriber cmd_sub_;
   ros::Subscriber state_sub_;
   ros::Subscriber result_sub_;
   ros::Subscriber action_goal_sub_;
 
 private:
-  /// Moves the pose on to `t` with the command held since the last call (exact unicycle arcs).
-  void integrateTo(SteadyClock::time_point t)
+  void twistCallback(const geometry_msgs::Twist& msg)
   {
-    const double dt = std::chrono::duration<double>(t - last_integration_).count();
-    last_integration_ = t;
-    if (dt <= 0.0)
-    {
-      return;
-    }
-    const double v = command_.v;
-    const double omega = command_.omega;
-    const double yaw_end = pose_.yaw + omega * dt;
-    if (std::abs(omega * dt) > kStraightArc)
-    {
-      pose_.x += v / omega * (std::sin(yaw_end) - std::sin(pose_.yaw));
-      pose_.y -= v / omega * (std::cos(yaw_end) - std::cos(pose_.yaw));
-    }
-    else
-    {
-      pose_.x += v * dt * std::cos(pose_.yaw);
-      pose_.y += v * dt * std::sin(pose_.yaw);
-    }
-    pose_.yaw = wrapAngle(yaw_end);
-  }
-
-  void cmdCallback(const geometry_msgs::Twist::ConstPtr& msg)
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    integrateTo(SteadyClock::now());
     TwistRecord record;
-    record.v = msg->linear.x;
-    record.omega = msg->angular.z;
-    record.planar = msg->linear.y == 0.0 && msg->linear.z == 0.0 && msg->angular.x == 0.0 && msg->angular.y == 0.0;
-    command_ = record;
+    record.v = msg.linear.x;
+    record.omega = msg.angular.z;
+    record.planar = msg.linear.y == 0.0 && msg.linear.z == 0.0 && msg.angular.x == 0.0 && msg.angular.y == 0.0;
+    auto lock = monitor_.lock();
     twists_.push_back(record);
-    changed_.notify_all();
-  }
-
-  void odomCallback(const ros::WallTimerEvent& /*event*/)
-  {
-    nav_msgs::Odometry odom;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      integrateTo(SteadyClock::now());
-      odom.header.stamp = ros::Time::now();
-      odom.header.frame_id = "odom";
-      odom.child_frame_id = "base_footprint";
-      odom.pose.pose.position.x = pose_.x;
-      odom.pose.pose.position.y = pose_.y;
-      odom.pose.pose.orientation.z = std::sin(pose_.yaw / 2.0);
-      odom.pose.pose.orientation.w = std::cos(pose_.yaw / 2.0);
-      odom.twist.twist.linear.x = command_.v;  // in base_footprint
-      odom.twist.twist.angular.z = command_.omega;
-    }
-    odom_pub_.publish(odom);
+    monitor_.notify();
   }
 
   void stateCallback(const ControllerState::ConstPtr& msg)
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    auto lock = monitor_.lock();
     states_.push_back(*msg);
-    changed_.notify_all();
+    monitor_.notify();
   }
 
   void resultCallback(const diffbot_msgs::GoToPoseActionResult::ConstPtr& msg)
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    auto lock = monitor_.lock();
     results_.push_back(*msg);
-    changed_.notify_all();
+    monitor_.notify();
   }
 
   void actionGoalCallback(const ros::MessageEvent<const diffbot_msgs::GoToPoseActionGoal>& event)
@@ -280,19 +214,15 @@ private:
       return;  // this test's own action client
     }
     const auto& msg = *event.getConstMessage();
-    std::lock_guard<std::mutex> lock(mutex_);
+    auto lock = monitor_.lock();
     forwarded_.push_back(
         { msg.goal_id.id, msg.goal.target_pose.pose.position.x, msg.goal.target_pose.pose.position.y });
-    changed_.notify_all();
+    monitor_.notify();
   }
 
   ros::AsyncSpinner spinner_;
-  ros::WallTimer odom_timer_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  SteadyClock::time_point last_integration_;
-  Pose2D pose_;
-  TwistRecord command_;  ///< the latest cmd_vel, held until the next
+  std::unique_ptr<FakeWorld> world_;
+  Monitor monitor_;
 };
 
 /// One goal, driven from the origin: what the test saw of it.
@@ -335,15 +265,15 @@ protected:
     // go_to_pose/goal: the controller's forwarding publisher and this node's action client.
     const bool connected = b.waitFor(
         [&] {
-          return b.odom_pub_.getNumSubscribers() > 0 && b.goal_pub_.getNumSubscribers() > 0 &&
-                 b.cmd_sub_.getNumPublishers() > 0 && b.state_sub_.getNumPublishers() > 0 &&
+          return b.odomPublisher().getNumSubscribers() > 0 && b.goal_pub_.getNumSubscribers() > 0 &&
+                 b.cmdSubscriber().getNumPublishers() > 0 && b.state_sub_.getNumPublishers() > 0 &&
                  b.result_sub_.getNumPublishers() > 0 && b.action_goal_sub_.getNumPublishers() >= 2 &&
                  client_->isServerConnected();
         },
         kStartupTimeout);
-    ASSERT_TRUE(connected) << "the controller did not connect: subscribers of odom " << b.odom_pub_.getNumSubscribers()
+    ASSERT_TRUE(connected) << "the controller did not connect: subscribers of odom " << b.odomPublisher().getNumSubscribers()
                            << ", goal " << b.goal_pub_.getNumSubscribers() << "; publishers of cmd_vel "
-                           << b.cmd_sub_.getNumPublishers() << ", controller_state " << b.state_sub_.getNumPublishers()
+                           << b.cmdSubscriber().getNumPublishers() << ", controller_state " << b.state_sub_.getNumPublishers()
                            << ", go_to_pose/result " << b.result_sub_.getNumPublishers() << ", go_to_pose/goal "
                            << b.action_goal_sub_.getNumPublishers() << "; action server "
                            << (client_->isServerConnected() ? "connected" : "not connected");
@@ -369,9 +299,7 @@ protected:
   static Drive driveByAction(const std::string& label, const Pose2D& goal)
   {
     Drive drive = startDrive(label, goal);
-    diffbot_msgs::GoToPoseGoal action_goal;
-    action_goal.target_pose = makeGoal(goal.x, goal.y, goal.yaw);
-    client_->sendGoal(action_goal);
+    client_->sendGoal(makeActionGoal(goal.x, goal.y, goal.yaw));
     drive.finished = client_->waitForResult(ros::Duration(kReachDeadline));
     const actionlib::SimpleClientGoalState state = client_->getState();
     drive.outcome = state.toString() + " (" + state.getText() + ")";
@@ -704,10 +632,4 @@ TEST_F(ControllerStandalone, TopicGoalIsReachedAsAGoToPoseGoal)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_controller_standalone");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("test_controller_standalone")

@@ -6,19 +6,25 @@
 
 #include <diffbot_msgs/ControllerState.h>
 #include <gtest/gtest.h>
-#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Clock.h>
 
-#include <cmath>
-#include <functional>
+#include <cstdint>
 #include <map>
-#include <vector>
+#include <utility>
+
+#include "diffbot_testing/fake_world.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
 
 using diffbot_msgs::ControllerState;
+using diffbot_testing::CommandInput;
+using diffbot_testing::FakeWorld;
+using diffbot_testing::FakeWorldOptions;
+using diffbot_testing::timeFromNs;
+using diffbot_testing::waitFor;
 
 constexpr int64_t kStepNs = 10000000;    // odometry period, 100 Hz [ns]
 constexpr int kSteps = 100;              // 1 s of odometry in each phase [-]
@@ -26,48 +32,28 @@ constexpr int64_t kLagNs = 600000000;    // /clock behind the odometry, > odom_t
 constexpr double kWallPerStep = 0.004;   // wall time per odometry message [s]
 constexpr double kStartupTimeout = 20.0; // wall deadline for connections and the first states [s]
 constexpr double kSettle = 0.5;          // wall time for the last states to come back [s]
+constexpr double kPollPeriod = 0.01;     // wall pause between two evaluations of a condition [s]
+
+FakeWorldOptions worldOptions()
+{
+  FakeWorldOptions options;
+  options.input = CommandInput::kNone;
+  return options;
+}
 
 class LockstepClockLag : public ::testing::Test
 {
 protected:
   LockstepClockLag()
   {
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
     state_sub_ = nh_.subscribe("controller_state", 1000, &LockstepClockLag::stateCallback, this,
                                ros::TransportHints().tcpNoDelay());
   }
 
-  bool waitWall(const std::function<bool()>& condition, double timeout)
-  {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-    while (ros::ok() && ros::WallTime::now() < deadline)
-    {
-      ros::spinOnce();
-      if (condition())
-      {
-        return true;
-      }
-      ros::WallDuration(0.01).sleep();
-    }
-    return false;
-  }
-
-  void publishClock(int64_t ns)
-  {
-    rosgraph_msgs::Clock clock;
-    clock.clock.fromNSec(ns);
-    clock_pub_.publish(clock);
-  }
-
+  /// The odometry of the robot at rest stamped `ns`, then a spin and the wall pause of one step.
   void publishOdom(int64_t ns)
   {
-    nav_msgs::Odometry odom;
-    odom.header.stamp.fromNSec(ns);
-    odom.header.frame_id = "odom";
-    odom.child_frame_id = "base_link";
-    odom.pose.pose.orientation.w = 1.0;
-    odom_pub_.publish(odom);
+    world_.publishOdom(timeFromNs(ns));
     ros::spinOnce();
     ros::WallDuration(kWallPerStep).sleep();
   }
@@ -91,8 +77,7 @@ protected:
   }
 
   ros::NodeHandle nh_;
-  ros::Publisher clock_pub_;
-  ros::Publisher odom_pub_;
+  FakeWorld world_{ nh_, worldOptions() };  ///< /clock and the odometry of a robot at rest
   ros::Subscriber state_sub_;
   std::map<int64_t, uint8_t> status_;  // controller_state by stamp [ns]
 };
@@ -100,13 +85,13 @@ protected:
 TEST_F(LockstepClockLag, OdometryAheadOfTheClockIsNotStale)
 {
   int64_t t = 100 * 1000000000LL;  // [ns, sim]
-  ASSERT_TRUE(waitWall(
+  ASSERT_TRUE(waitFor(
       [&] {
-        publishClock(t);
-        return clock_pub_.getNumSubscribers() > 0 && odom_pub_.getNumSubscribers() > 0 &&
+        world_.publishClock(t);
+        return world_.clockPublisher().getNumSubscribers() > 0 && world_.odomPublisher().getNumSubscribers() > 0 &&
                state_sub_.getNumPublishers() > 0;
       },
-      kStartupTimeout))
+      kStartupTimeout, kPollPeriod))
       << "the controller did not connect";
 
   // In step: /clock and the odometry together, 1 s. Lockstep ticks come from the odometry.
@@ -114,10 +99,11 @@ TEST_F(LockstepClockLag, OdometryAheadOfTheClockIsNotStale)
   for (int i = 0; i < kSteps; ++i)
   {
     t += kStepNs;
-    publishClock(t);
+    world_.publishClock(t);
     publishOdom(t);
   }
-  ASSERT_TRUE(waitWall([&] { return count(first, t, ControllerState::IDLE).first > kSteps / 4; }, kStartupTimeout))
+  ASSERT_TRUE(waitFor([&] { return count(first, t, ControllerState::IDLE).first > kSteps / 4; }, kStartupTimeout,
+                      kPollPeriod))
       << "no IDLE states in step with the clock";
 
   // /clock stops, then follows kLagNs behind the odometry, for another second.
@@ -128,10 +114,10 @@ TEST_F(LockstepClockLag, OdometryAheadOfTheClockIsNotStale)
     publishOdom(t);
     if (t - held > kLagNs)
     {
-      publishClock(t - kLagNs);
+      world_.publishClock(t - kLagNs);
     }
   }
-  waitWall([] { return false; }, kSettle);
+  waitFor([] { return false; }, kSettle, kPollPeriod);
   const auto timeouts = count(held + kStepNs, t, ControllerState::ODOM_TIMEOUT);
   const auto idle = count(held + kStepNs, t, ControllerState::IDLE);
   EXPECT_EQ(timeouts.first, 0) << "of " << timeouts.second << " states while /clock lagged";
@@ -140,9 +126,4 @@ TEST_F(LockstepClockLag, OdometryAheadOfTheClockIsNotStale)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_lockstep_clock_lag");
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("test_lockstep_clock_lag")

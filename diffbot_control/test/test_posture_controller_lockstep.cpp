@@ -5,22 +5,28 @@
 // controller must forget the old timeline (last_tick_) so that the odometry on the new one drives
 // the ticks again; without that it stays silent, because every new tick is "older" than the last.
 
-#include <diffbot_msgs/WheelVelocities.h>
 #include <gtest/gtest.h>
-#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Clock.h>
 #include <rosgraph_msgs/Log.h>
 
 #include <cstdint>
-#include <functional>
-#include <string>
 #include <vector>
+
+#include "diffbot_testing/fake_world.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
+#include "diffbot_testing/watch.h"
 
 namespace
 {
 
-constexpr int64_t kNsPerSecond = 1000000000;
+using diffbot_testing::FakeWorld;
+using diffbot_testing::FakeWorldOptions;
+using diffbot_testing::kNsPerSecond;
+using diffbot_testing::LogWatch;
+using diffbot_testing::timeFromNs;
+using diffbot_testing::waitFor;
+
 constexpr int64_t kOdomPeriodNs = 10000000;     ///< odometry and /clock step, odom_rate 100 Hz [ns, sim]
 constexpr int64_t kControlPeriodNs = 20000000;  ///< control_rate 50 Hz of the .test file [ns, sim]
 constexpr int64_t kStartNs = 200 * kNsPerSecond;  ///< first timeline [ns, sim]
@@ -34,31 +40,12 @@ constexpr double kPollPeriod = 0.0005;          ///< wall period of the polling 
 constexpr char kControllerName[] = "/lockbot/posture_controller";
 constexpr char kJumpWarning[] = "time jumped back";
 
-/// Spins until the condition holds or the wall deadline passes; true when it held.
-bool waitWall(const std::function<bool()>& condition, double timeout)
+FakeWorldOptions lockstepWorld()
 {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-  while (ros::ok())
-  {
-    ros::spinOnce();
-    if (condition())
-    {
-      return true;
-    }
-    if (ros::WallTime::now() > deadline)
-    {
-      return false;
-    }
-    ros::WallDuration(kPollPeriod).sleep();
-  }
-  return false;
-}
-
-ros::Time fromNs(int64_t ns)
-{
-  ros::Time t;
-  t.fromNSec(static_cast<uint64_t>(ns));
-  return t;
+  FakeWorldOptions options;
+  options.start_ns = kStartNs;
+  options.step_ns = kOdomPeriodNs;
+  return options;
 }
 
 class LockstepJumpBack : public ::testing::Test
@@ -66,54 +53,28 @@ class LockstepJumpBack : public ::testing::Test
 protected:
   void SetUp() override
   {
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
-    wheel_sub_ = nh_.subscribe("wheel_cmd", 1000, &LockstepJumpBack::wheelCallback, this,
-                               ros::TransportHints().tcpNoDelay());
-    rosout_sub_ = nh_.subscribe("/rosout", 1000, &LockstepJumpBack::logCallback, this);
-    ASSERT_TRUE(waitWall(
+    world_.setHeld(true);  // a robot at rest, whatever the controller commands
+    ASSERT_TRUE(waitFor(
         [&] {
-          return clock_pub_.getNumSubscribers() > 0 && odom_pub_.getNumSubscribers() > 0 &&
-                 wheel_sub_.getNumPublishers() > 0 && rosout_sub_.getNumPublishers() > 0;
+          return world_.clockPublisher().getNumSubscribers() > 0 && world_.odomPublisher().getNumSubscribers() > 0 &&
+                 world_.commandSubscriber().getNumPublishers() > 0 && log_.publishers() > 0;
         },
-        kConnectTimeout))
+        kConnectTimeout, kPollPeriod))
         << "posture_controller_node did not connect";
-  }
-
-  bool hasCommandAt(int64_t tick_ns) const
-  {
-    for (const ros::Time& stamp : wheel_stamps_)
-    {
-      if (static_cast<int64_t>(stamp.toNSec()) == tick_ns)
-      {
-        return true;
-      }
-    }
-    return false;
   }
 
   /// One lockstep step: clock and odometry at the next grid time; at a control tick, waits for
   /// the wheel_cmd stamped with it. \return false when the tick's command did not come in time.
   bool step()
   {
-    time_ns_ += kOdomPeriodNs;
-    const ros::Time now = fromNs(time_ns_);
-    rosgraph_msgs::Clock clock;
-    clock.clock = now;
-    clock_pub_.publish(clock);
-    nav_msgs::Odometry odom;
-    odom.header.stamp = now;
-    odom.header.frame_id = "odom";
-    odom.child_frame_id = "base_link";
-    odom.pose.pose.orientation.w = 1.0;
-    odom_pub_.publish(odom);
-    if (time_ns_ % kControlPeriodNs != 0)
+    world_.step();
+    const int64_t tick = world_.timeNs();
+    if (tick % kControlPeriodNs != 0)
     {
       ros::spinOnce();
       return true;
     }
-    const int64_t tick = time_ns_;
-    return waitWall([&] { return hasCommandAt(tick); }, kTickWait);
+    return waitFor([&] { return world_.commandedAt(tick); }, kTickWait, kPollPeriod);
   }
 
   /// Runs n steps; \return the number of control ticks whose command did not come.
@@ -127,91 +88,64 @@ protected:
     return missed;
   }
 
-  size_t jumpWarnings() const
-  {
-    size_t n = 0;
-    for (const rosgraph_msgs::Log& log : logs_)
-    {
-      n += (log.level == rosgraph_msgs::Log::WARN && log.msg.find(kJumpWarning) != std::string::npos) ? 1 : 0;
-    }
-    return n;
-  }
+  size_t jumpWarnings() const { return log_.countAt(rosgraph_msgs::Log::WARN, { kJumpWarning }); }
 
   ros::NodeHandle nh_;
-  ros::Publisher clock_pub_;
-  ros::Publisher odom_pub_;
-  ros::Subscriber wheel_sub_;
-  ros::Subscriber rosout_sub_;
-  int64_t time_ns_ = kStartNs;  ///< the fake simulator's clock [ns, sim]
-  std::vector<ros::Time> wheel_stamps_;
-  std::vector<rosgraph_msgs::Log> logs_;
-
-private:
-  void wheelCallback(const diffbot_msgs::WheelVelocities::ConstPtr& msg) { wheel_stamps_.push_back(msg->header.stamp); }
-
-  void logCallback(const rosgraph_msgs::Log::ConstPtr& msg)
-  {
-    if (msg->name == kControllerName)
-    {
-      logs_.push_back(*msg);
-    }
-  }
+  FakeWorld world_{ nh_, lockstepWorld() };  ///< the fake lockstep simulator's clock and odometry
+  LogWatch log_{ nh_, kControllerName };
 };
 
 TEST_F(LockstepJumpBack, OdometryDrivenTicksResumeOnTheNewTimeline)
 {
   // The first timeline: every control tick gets its command, driven by the odometry.
   EXPECT_EQ(runSteps(kStepsPerPhase), 0) << "lockstep ticks missed before the jump";
-  ASSERT_TRUE(hasCommandAt(time_ns_ - time_ns_ % kControlPeriodNs)) << "no command at the last tick before the jump";
-  const int64_t before_jump_ns = time_ns_;
+  const int64_t before_jump_ns = world_.timeNs();
+  ASSERT_TRUE(world_.commandedAt(before_jump_ns - before_jump_ns % kControlPeriodNs))
+      << "no command at the last tick before the jump";
   EXPECT_EQ(jumpWarnings(), 0u);
 
   // Jump back by 100 s: the next step publishes /clock and odometry at kJumpToNs.
-  time_ns_ = kJumpToNs - kOdomPeriodNs;
-  const size_t first_after_jump = wheel_stamps_.size();
+  world_.setTimeNs(kJumpToNs - kOdomPeriodNs);
+  const size_t first_after_jump = world_.commandStamps().size();
   const int64_t resume_deadline_ns = kJumpToNs + kResumePeriods * kControlPeriodNs;
   int missed = 0;
-  while (time_ns_ < resume_deadline_ns && ros::ok())
+  while (world_.timeNs() < resume_deadline_ns && ros::ok())
   {
     missed += step() ? 0 : 1;
   }
   bool resumed = false;
-  for (size_t i = first_after_jump; i < wheel_stamps_.size(); ++i)
+  std::vector<ros::Time> stamps = world_.commandStamps();
+  for (size_t i = first_after_jump; i < stamps.size(); ++i)
   {
-    const int64_t ns = static_cast<int64_t>(wheel_stamps_[i].toNSec());
+    const int64_t ns = static_cast<int64_t>(stamps[i].toNSec());
     resumed = resumed || (ns >= kJumpToNs && ns <= resume_deadline_ns);
   }
   ASSERT_TRUE(resumed) << "no wheel_cmd stamped within " << kResumePeriods
-                       << " control periods after the clock jumped back to " << fromNs(kJumpToNs) << " ("
+                       << " control periods after the clock jumped back to " << timeFromNs(kJumpToNs) << " ("
                        << missed << " ticks missed)";
   EXPECT_EQ(missed, 0) << "ticks missed in the first control periods after the jump";
 
   // Lockstep goes on on the new timeline, one command per tick, none from the old timeline.
   EXPECT_EQ(runSteps(kStepsPerPhase), 0) << "lockstep ticks missed after the jump";
   int64_t previous_ns = 0;
-  for (size_t i = first_after_jump; i < wheel_stamps_.size(); ++i)
+  stamps = world_.commandStamps();
+  for (size_t i = first_after_jump; i < stamps.size(); ++i)
   {
-    const int64_t ns = static_cast<int64_t>(wheel_stamps_[i].toNSec());
+    const int64_t ns = static_cast<int64_t>(stamps[i].toNSec());
     EXPECT_LT(ns, before_jump_ns) << "a command of the old timeline after the jump";
     EXPECT_GE(ns, kJumpToNs) << "a command stamped before the new timeline began";
-    EXPECT_EQ(ns % kControlPeriodNs, 0) << "a command off the control grid: " << wheel_stamps_[i];
+    EXPECT_EQ(ns % kControlPeriodNs, 0) << "a command off the control grid: " << stamps[i];
     if (previous_ns != 0)
     {
       EXPECT_EQ(ns - previous_ns, kControlPeriodNs) << "commands not one control period apart at "
-                                                     << wheel_stamps_[i];
+                                                     << stamps[i];
     }
     previous_ns = ns;
   }
-  EXPECT_TRUE(waitWall([&] { return jumpWarnings() >= 1; }, kLogWait)) << "no warning about the jump";
+  EXPECT_TRUE(waitFor([&] { return jumpWarnings() >= 1; }, kLogWait, kPollPeriod)) << "no warning about the jump";
   EXPECT_EQ(jumpWarnings(), 1u);
 }
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_posture_controller_lockstep");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("test_posture_controller_lockstep")

@@ -1,23 +1,18 @@
 #pragma once
 
 // Watching diffbot from a test the way a navigation stack sees a base: a node's lines on /rosout,
-// the simulator's "wheel command" diagnostic on /diagnostics, the goals of the go_to_pose action by
-// id in its status and result topics, and rviz's 2D Pose Estimate. Shared by the drop-in base and
-// the cmd_vel output rostests. Every callback runs in the test's own thread (waitFor spins the
-// global queue), so nothing here needs a lock.
+// the simulator's "wheel command" diagnostic on /diagnostics, and the goals of the go_to_pose action
+// by id in its status and result topics. Every callback runs in the thread that spins the global
+// queue (the test's own, through waitFor), so nothing here needs a lock.
 
 #include <actionlib_msgs/GoalStatus.h>
 #include <actionlib_msgs/GoalStatusArray.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <diffbot_msgs/GoToPoseActionResult.h>
-#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <ros/ros.h>
-#include <tf2/LinearMath/Quaternion.h>
-#include <tf2/utils.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <rosgraph_msgs/Log.h>
 
-#include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <map>
 #include <set>
@@ -25,9 +20,8 @@
 #include <string>
 #include <vector>
 
-namespace diffbot_test
+namespace diffbot_testing
 {
-
 /// Subscriber queue of the watches [messages]: /rosout and /diagnostics carry every node's traffic.
 constexpr uint32_t kWatchQueue = 1000;
 
@@ -46,18 +40,17 @@ public:
   /// \brief Lines at `min_level` or above (rosgraph_msgs::Log::WARN, ERROR, ...) whose text contains every word.
   size_t count(uint8_t min_level, std::initializer_list<std::string> words) const
   {
-    size_t n = 0;
-    for (const rosgraph_msgs::Log& line : lines_)
-    {
-      bool all = line.level >= min_level;
-      for (const std::string& word : words)
-      {
-        all = all && line.msg.find(word) != std::string::npos;
-      }
-      n += all ? 1 : 0;
-    }
-    return n;
+    return countIf([min_level](uint8_t level) { return level >= min_level; }, words);
   }
+
+  /// \brief Lines at exactly `level` whose text contains every word.
+  size_t countAt(uint8_t level, std::initializer_list<std::string> words) const
+  {
+    return countIf([level](uint8_t line_level) { return line_level == level; }, words);
+  }
+
+  /// \brief Publishers connected to /rosout (rosout itself once the node's log reaches it).
+  uint32_t publishers() const { return sub_.getNumPublishers(); }
 
   /// \brief Every line received, one per text line (for failure messages).
   std::string dump() const
@@ -71,6 +64,22 @@ public:
   }
 
 private:
+  template <typename LevelTest>
+  size_t countIf(LevelTest level_test, std::initializer_list<std::string> words) const
+  {
+    size_t n = 0;
+    for (const rosgraph_msgs::Log& line : lines_)
+    {
+      bool all = level_test(line.level);
+      for (const std::string& word : words)
+      {
+        all = all && line.msg.find(word) != std::string::npos;
+      }
+      n += all ? 1 : 0;
+    }
+    return n;
+  }
+
   void callback(const rosgraph_msgs::Log::ConstPtr& msg)
   {
     if (msg->name == node_)
@@ -243,21 +252,4 @@ inline bool cancelled(uint8_t status)
   return status == actionlib_msgs::GoalStatus::PREEMPTED || status == actionlib_msgs::GoalStatus::RECALLED;
 }
 
-/**
- * \brief rviz's 2D Pose Estimate: a planar pose with covariance.
- * \param x [m] \param y [m] \param yaw [rad] \param frame frame id of the header
- */
-inline geometry_msgs::PoseWithCovarianceStamped poseEstimate(double x, double y, double yaw,
-                                                              const std::string& frame = "odom")
-{
-  geometry_msgs::PoseWithCovarianceStamped msg;
-  msg.header.frame_id = frame;
-  msg.pose.pose.position.x = x;
-  msg.pose.pose.position.y = y;
-  tf2::Quaternion rotation;
-  rotation.setRPY(0.0, 0.0, yaw);
-  msg.pose.pose.orientation = tf2::toMsg(rotation);
-  return msg;
-}
-
-}  // namespace diffbot_test
+}  // namespace diffbot_testing
