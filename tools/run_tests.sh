@@ -39,7 +39,8 @@ junit() {
 # expect_result <path relative to results>[#case] <label>
 expect_result() { printf '%s\t%s\n' "$1" "$2" >>"$expect"; }
 
-# 1. catkin_lint, one case.
+# 1. catkin_lint over every package folder (diffbot_msgs, diffbot_testing, diffbot_sim, diffbot_control,
+#    diffbot_bringup), one case.
 lint_log="$ws/catkin_lint.log"
 if catkin_lint -W2 --strict --explain "$root"/diffbot_* >"$lint_log" 2>&1; then
   junit lint/catkin_lint.xml catkin_lint all_packages passed "" ""
@@ -131,13 +132,13 @@ else
   echo "bench smoke: FAILED, log in $bench_log"
 fi
 
-# 7b. The controller stands alone: diffbot_msgs + diffbot_control in a workspace of their own,
+# 7b. The controller stands alone: diffbot_msgs + diffbot_testing + diffbot_control in a workspace of their own,
 #     their gtests and the node's rostest there.
 while read -r file; do
   expect_result "$file" "standalone controller $file"
 done < <("$root/tools/standalone_controller.sh" --list)
 "$root/tools/standalone_controller.sh" "$results" "$ws/../standalone" >"$ws/standalone.log" 2>&1
-echo "controller alone (diffbot_msgs + diffbot_control): log in $ws/../standalone"
+echo "controller alone (diffbot_msgs + diffbot_testing + diffbot_control): log in $ws/../standalone"
 
 # 8. The four-point experiment on two hosts (network namespaces, one master); the script writes
 #    its cases itself (skipped with their reason where no namespace or impairment can be had).

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The controller stands alone: builds diffbot_msgs and diffbot_control in a workspace of their own
-# (no diffbot_sim, no diffbot_bringup), in an environment that sees no other workspace, runs the
+# The controller stands alone: builds diffbot_msgs and diffbot_control (with diffbot_testing, the
+# header-only kit its rostests share) in a workspace of their own (no diffbot_sim, no diffbot_bringup), in an environment that sees no other workspace, runs the
 # controller's gtests there and the node's rostest against its fake world (the node runs without
 # the simulator). Writes JUnit results for tools/run_tests.sh:
 #   tools/standalone_controller.sh <results dir> <workspace dir>
@@ -32,21 +32,21 @@ for var in ROS_MASTER_URI ROS_IP ROS_HOSTNAME DIFFBOT_PRIVATE_ROS; do
   [ -z "${!var:-}" ] || clean_env+=("$var=${!var}")
 done
 start=$SECONDS
-if "${clean_env[@]}" SKIP_INSTALL=1 DIFFBOT_WS="$ws" DIFFBOT_PACKAGES="diffbot_msgs diffbot_control" \
+if "${clean_env[@]}" SKIP_INSTALL=1 DIFFBOT_WS="$ws" DIFFBOT_PACKAGES="diffbot_msgs diffbot_testing diffbot_control" \
   "$root/tools/setup.sh" >"$ws/setup.log" 2>&1 &&
   "${clean_env[@]}" bash -c "source '$ws/devel/setup.bash' && make -C '$ws/build' -j$(nproc) tests" \
     >"$ws/tests_build.log" 2>&1; then
   present="$(find "$ws/src" -mindepth 1 -maxdepth 1 -xtype d -printf '%f\n' | sort | paste -sd ' ' -)"
-  if [ "$present" != "diffbot_control diffbot_msgs" ] ||
+  if [ "$present" != "diffbot_control diffbot_msgs diffbot_testing" ] ||
     [ -e "$ws/devel/share/diffbot_sim" ]; then
-    junit build.xml build failed "$((SECONDS - start))" "the workspace holds more than diffbot_msgs and diffbot_control: $present" ""
+    junit build.xml build failed "$((SECONDS - start))" "the workspace holds more than diffbot_msgs, diffbot_testing and diffbot_control: $present" ""
   else
     junit build.xml build passed "$((SECONDS - start))" "" ""
   fi
 else
   cat "$ws/tests_build.log" >>"$ws/setup.log" 2>/dev/null
   junit build.xml build failed "$((SECONDS - start))" \
-    "diffbot_msgs + diffbot_control alone do not build (log: $ws/setup.log)" "$ws/setup.log"
+    "diffbot_msgs + diffbot_testing + diffbot_control alone do not build (log: $ws/setup.log)" "$ws/setup.log"
 fi
 
 for t in "${gtests[@]}"; do

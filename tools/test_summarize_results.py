@@ -196,6 +196,16 @@ class SummaryTest(unittest.TestCase):
         self.assertIn("FAILED: build/tests_build.xml: build.tests: the tests' build failed in pkg/test/test_a.cpp "
                       "(targets: test_a)", lines)
 
+    def test_junit_refuses_an_incomplete_case(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / 'out.xml'
+            script = Path(__file__).resolve().parent / 'junit.py'
+            done = subprocess.run([sys.executable, str(script), str(out), 'suite', 'p', 'passed', '1', '', ''],
+                                  capture_output=True, text=True)
+            self.assertEqual(done.returncode, 2)
+            self.assertIn('six arguments', done.stderr)
+            self.assertFalse(out.exists())
+
     def test_junit_refuses_a_bad_state(self):
         with self.assertRaises(ValueError):
             junit.render('s', [('a', 'maybe', '0', '', '', '')])
