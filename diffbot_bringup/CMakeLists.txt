@@ -183,6 +183,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(excite_launch_test test/excite_launch.test test/excite_launch_test.cpp)
   target_link_libraries(excite_launch_test ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
   add_dependencies(excite_launch_test excite_driver ${catkin_EXPORTED_TARGETS})
+  # Issue 12 end to end: excite.launch for each robot of config/robots, identify, validate.
+  add_rostest_gtest(identify_excite_test test/identify_excite.test test/identify_excite_test.cpp)
+  target_link_libraries(identify_excite_test ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+  add_dependencies(identify_excite_test excite_driver ${catkin_EXPORTED_TARGETS})
   # excite_driver as on a real robot: paced on the clock of a simulator at 4x real time, cmd_vel,
   # a 0.25 m box: bag closed, /cmd_vel ending at zero, efforts at r F_max both ways, in the box.
   add_rostest_gtest(excite_paced_test test/excite_paced.test test/excite_paced_test.cpp)
