@@ -54,6 +54,17 @@ add_library(${PROJECT_NAME}_scenario STATIC src/scenario_runner_core.cpp)
 target_link_libraries(${PROJECT_NAME}_scenario ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_scenario ${catkin_EXPORTED_TARGETS})
 
+# The batch engine (include/diffbot_bringup/batch_engine.h): the simulator core and the controller
+# core in lockstep in one process, as the nodes run them, one summary row per run, threads over runs.
+# No ROS communication: only ros::Time's and tf2's arithmetic (the nodes' stamps and yaws, bit for bit).
+find_package(diffbot_control REQUIRED)
+find_package(Threads REQUIRED)
+add_library(${PROJECT_NAME}_batch STATIC src/batch_engine.cpp)
+target_include_directories(${PROJECT_NAME}_batch PUBLIC ${diffbot_control_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_batch ${PROJECT_NAME}_scenario ${diffbot_control_LIBRARIES} ${catkin_LIBRARIES}
+  ${YAML_CPP_LIBRARIES} Threads::Threads)
+add_dependencies(${PROJECT_NAME}_batch ${catkin_EXPORTED_TARGETS})
+
 # The scenario runner node of the four-point experiment (launch/four_points.launch).
 add_executable(scenario_runner src/scenario_runner.cpp src/scenario_runner_node.cpp)
 target_link_libraries(scenario_runner ${PROJECT_NAME}_scenario ${catkin_LIBRARIES})
@@ -121,6 +132,25 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(scenario_core_test test/scenario_core_test.cpp)
   target_link_libraries(scenario_core_test ${PROJECT_NAME}_scenario)
   target_compile_definitions(scenario_core_test PRIVATE DIFFBOT_BRINGUP_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+
+  # The batch engine: 1 and 2 threads byte-identical, a start on the goal, a start out of reach
+  # within the time limit, the four paper points (A reverses first).
+  # The controller's YAML from its source (devel space) or its installed share folder.
+  if(diffbot_control_SOURCE_PREFIX)
+    set(batch_controller_yaml "${diffbot_control_SOURCE_PREFIX}/config/posture_controller.yaml")
+  else()
+    set(batch_controller_yaml "${diffbot_control_PREFIX}/share/diffbot_control/config/posture_controller.yaml")
+  endif()
+  catkin_add_gtest(batch_engine_test test/batch_engine_test.cpp)
+  target_link_libraries(batch_engine_test ${PROJECT_NAME}_batch)
+  target_compile_definitions(batch_engine_test PRIVATE DIFFBOT_ROBOT_YAML_PATH="${PROJECT_SOURCE_DIR}/config/diffbot.yaml"
+    DIFFBOT_CONTROLLER_YAML_PATH="${batch_controller_yaml}")
+
+  # Bound to the nodes: four_points.launch in lockstep and the batch engine on the same starts
+  # (test/batch_engine_points.yaml: the four paper points and three more), the same summary rows to the bit.
+  add_rostest_gtest(batch_engine_nodes_test test/batch_engine_nodes.test test/batch_engine_nodes_test.cpp)
+  target_link_libraries(batch_engine_nodes_test ${PROJECT_NAME}_batch ${catkin_LIBRARIES})
+  add_dependencies(batch_engine_nodes_test scenario_runner ${catkin_EXPORTED_TARGETS})
 
   # four_points.launch in a namespace: all four goals reached, CSV headers and columns.
   add_rostest_gtest(scenario_four_points_test test/scenario_four_points.test test/scenario_four_points_test.cpp)

@@ -22,6 +22,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>visualization_msgs</depend>
   <build_depend>yaml-cpp</build_depend>
+  <build_depend>diffbot_control</build_depend>
   <exec_depend>nodelet</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>yaml-cpp</exec_depend>

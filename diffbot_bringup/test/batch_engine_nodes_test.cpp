@@ -1,0 +1,98 @@
+// rostest: the batch engine bound to the nodes. four_points.launch runs test/batch_engine_points.yaml
+// through the simulator, the controller and the scenario runner in lockstep; this test runs the same
+// starts through the batch engine (diffbot_bringup/batch_engine.h) with the same YAML files and
+// requires the same summary.csv rows: the runner writes every number as the shortest text that reads
+// back as the same double, so equal text is equal bits (reached, time_to_reach, position_error,
+// yaw_error, path_length, min_v).
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "diffbot_bringup/batch_engine.h"
+#include "ros_fixture.h"
+#include "scenario_csv.h"
+
+namespace
+{
+
+/// Wall-clock deadline for the runner's summary.csv (seven goals in lockstep at full speed) [s].
+constexpr double kScenarioTimeout = 200.0;
+
+using diffbot_bringup::BatchResult;
+using diffbot_bringup::BatchRun;
+
+TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
+{
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  std::string results_dir;
+  std::string scenario_path;
+  std::string controller_config;
+  std::string robot_config;
+  ASSERT_TRUE(pnh.getParam("results_dir", results_dir) && pnh.getParam("scenario", scenario_path) &&
+              pnh.getParam("controller_config", controller_config) && pnh.getParam("config", robot_config))
+      << "missing ~results_dir, ~scenario, ~controller_config or ~config";
+
+  diffbot_bringup::Scenario scenario;
+  ASSERT_EQ(diffbot_bringup::loadScenarioFile(scenario_path, scenario), "");
+  diffbot_bringup::EngineConfig config;
+  ASSERT_EQ(diffbot_bringup::loadEngineConfig({ controller_config, robot_config }, config), "");
+  // The files are the ones the nodes were given: a few of their keys on the parameter server.
+  double value = 0.0;
+  ASSERT_TRUE(nh.getParam("K1", value));
+  EXPECT_EQ(value, config.controller.gains.k1);
+  ASSERT_TRUE(nh.getParam("control_rate", value));
+  EXPECT_EQ(value, config.controller.control_rate);
+  ASSERT_TRUE(nh.getParam("physics_rate", value));
+  EXPECT_EQ(value, config.sim.physics_rate);
+  ASSERT_TRUE(nh.getParam("max_wheel_speed", value));
+  EXPECT_EQ(value, config.controller.limits.max_wheel_speed);
+  bool lockstep = false;
+  ASSERT_TRUE(nh.getParam("lockstep", lockstep) && lockstep) << "the engine is bound to the lockstep nodes";
+
+  // The engine first: it needs no ROS and is done long before the nodes.
+  std::vector<BatchRun> runs;
+  for (const diffbot_bringup::ScenarioGoal& goal : scenario.goals)
+  {
+    runs.push_back({ goal.name, scenario.start, goal.pose, goal.time_limit });
+  }
+  const std::vector<BatchResult> results = diffbot_bringup::runBatch(config, runs);
+
+  const std::string summary_path = results_dir + "/" + diffbot_bringup::kSummaryFileName;
+  ASSERT_TRUE(diffbot_test::waitFor([&] { return std::filesystem::exists(summary_path); }, kScenarioTimeout))
+      << "no " << summary_path << " within " << kScenarioTimeout << " s";
+  const diffbot_test::CsvTable summary = diffbot_test::readCsv(summary_path);
+  ASSERT_TRUE(summary.ok);
+  EXPECT_EQ(summary.header_line, diffbot_bringup::kSummaryCsvHeader);
+  ASSERT_EQ(summary.rows.size(), runs.size());
+
+  std::ifstream file(summary_path);
+  std::string line;
+  std::getline(file, line);  // the header
+  size_t reached = 0;
+  for (size_t i = 0; i < runs.size(); ++i)
+  {
+    ASSERT_TRUE(static_cast<bool>(std::getline(file, line)));
+    EXPECT_EQ(results[i].error, "") << runs[i].name;
+    EXPECT_EQ(diffbot_bringup::formatSummaryRow(results[i].summary), line)
+        << "goal " << runs[i].name << ": the engine's row (first) differs from the nodes' (second)";
+    reached += results[i].summary.reached ? 1 : 0;
+  }
+  // Both outcomes are compared: G (0.3 m in 0.5 s) is out of reach, the others are reached.
+  EXPECT_EQ(reached, runs.size() - 1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "batch_engine_nodes_test");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
