@@ -59,8 +59,8 @@ add_dependencies(${PROJECT_NAME}_scenario ${catkin_EXPORTED_TARGETS})
 # No ROS communication: only ros::Time's and tf2's arithmetic (the nodes' stamps and yaws, bit for bit).
 find_package(diffbot_control REQUIRED)
 find_package(Threads REQUIRED)
+include_directories(${diffbot_control_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_batch STATIC src/batch_engine.cpp)
-target_include_directories(${PROJECT_NAME}_batch PUBLIC ${diffbot_control_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_batch ${PROJECT_NAME}_scenario ${diffbot_control_LIBRARIES} ${catkin_LIBRARIES}
   ${YAML_CPP_LIBRARIES} Threads::Threads)
 add_dependencies(${PROJECT_NAME}_batch ${catkin_EXPORTED_TARGETS})
