@@ -321,39 +321,6 @@ std::string BatchRun::validate() const
 namespace
 {
 /// The lockstep loop of one valid run; throws when the simulator or the controller refuses something.
-void simulate(const EngineConfig& config, const BatchRun& run, BatchResult& result);
-}  // namespace
-
-BatchResult runOne(const EngineConfig& config, const BatchRun& run)
-{
-  const ScenarioGoal goal{ run.name, run.goal, run.time_limit };
-  BatchResult result;
-  result.error = config.validate();
-  if (result.error.empty())
-  {
-    result.error = run.validate();
-  }
-  if (!result.error.empty())
-  {
-    result.summary = summarize(goal, {}, false, kNaN);
-    return result;
-  }
-
-  try
-  {
-    simulate(config, run, result);
-  }
-  catch (const std::exception& e)
-  {
-    result = BatchResult();
-    result.error = "run '" + run.name + "': " + e.what();
-    result.summary = summarize(goal, {}, false, kNaN);
-  }
-  return result;
-}
-
-namespace
-{
 void simulate(const EngineConfig& config, const BatchRun& run, BatchResult& result)
 {
   const ScenarioGoal goal{ run.name, run.goal, run.time_limit };
@@ -430,7 +397,10 @@ void simulate(const EngineConfig& config, const BatchRun& run, BatchResult& resu
     if (tick && tick->send_command)
     {
       // Applied from this tick on: the simulator takes it while it waits at the tick.
-      sim.commandWheels(tick->command.wheels, kCommandSource);
+      if (sim.commandWheels(tick->command.wheels, kCommandSource) != diffbot_sim::CommandResult::kAccepted)
+      {
+        throw std::runtime_error("the simulator refused the controller's command");
+      }
     }
   }
   const bool reached = reached_ns >= 0;
@@ -438,6 +408,35 @@ void simulate(const EngineConfig& config, const BatchRun& run, BatchResult& resu
       summarize(goal, samples, reached, reached ? diffbot_control::nsToSeconds(reached_ns - start_ns) : kNaN);
 }
 }  // namespace
+
+BatchResult runOne(const EngineConfig& config, const BatchRun& run)
+{
+  const ScenarioGoal goal{ run.name, run.goal, run.time_limit };
+  BatchResult result;
+  result.error = config.validate();
+  if (result.error.empty())
+  {
+    result.error = run.validate();
+  }
+  if (!result.error.empty())
+  {
+    result.summary = summarize(goal, {}, false, kNaN);
+    return result;
+  }
+
+  try
+  {
+    simulate(config, run, result);
+  }
+  catch (const std::exception& e)
+  {
+    result = BatchResult();
+    result.error = "run '" + run.name + "': " + e.what();
+    result.summary = summarize(goal, {}, false, kNaN);
+  }
+  return result;
+}
+
 
 std::vector<BatchResult> runBatch(const EngineConfig& config, const std::vector<BatchRun>& runs, unsigned threads)
 {
