@@ -151,6 +151,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(batch_engine_nodes_test test/batch_engine_nodes.test test/batch_engine_nodes_test.cpp)
   target_link_libraries(batch_engine_nodes_test ${PROJECT_NAME}_batch ${catkin_LIBRARIES})
   add_dependencies(batch_engine_nodes_test scenario_runner ${catkin_EXPORTED_TARGETS})
+  # The same from a start off the origin, turned (test/batch_engine_start.yaml).
+  add_rostest(test/batch_engine_start.test DEPENDENCIES batch_engine_nodes_test)
 
   # four_points.launch in a namespace: all four goals reached, CSV headers and columns.
   add_rostest_gtest(scenario_four_points_test test/scenario_four_points.test test/scenario_four_points_test.cpp)

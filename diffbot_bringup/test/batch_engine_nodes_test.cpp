@@ -37,9 +37,11 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
   std::string scenario_path;
   std::string controller_config;
   std::string robot_config;
+  int expected_reached = 0;
   ASSERT_TRUE(pnh.getParam("results_dir", results_dir) && pnh.getParam("scenario", scenario_path) &&
-              pnh.getParam("controller_config", controller_config) && pnh.getParam("config", robot_config))
-      << "missing ~results_dir, ~scenario, ~controller_config or ~config";
+              pnh.getParam("controller_config", controller_config) && pnh.getParam("config", robot_config) &&
+              pnh.getParam("expected_reached", expected_reached))
+      << "missing ~results_dir, ~scenario, ~controller_config, ~config or ~expected_reached";
 
   diffbot_bringup::Scenario scenario;
   ASSERT_EQ(diffbot_bringup::loadScenarioFile(scenario_path, scenario), "");
@@ -107,8 +109,8 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
     }
     reached += results[i].summary.reached ? 1 : 0;
   }
-  // Both outcomes are compared: G (0.3 m in 0.5 s) is out of reach, the others are reached.
-  EXPECT_EQ(reached, runs.size() - 1);
+  // Both outcomes are compared: the scenario says how many of its goals are reached.
+  EXPECT_EQ(static_cast<int>(reached), expected_reached);
 }
 
 }  // namespace
