@@ -14,7 +14,8 @@
 #include <vector>
 
 #include "diffbot_bringup/batch_engine.h"
-#include "ros_fixture.h"
+#include <diffbot_testing/main.h>
+#include <diffbot_testing/wait.h>
 #include "scenario_csv.h"
 
 namespace
@@ -69,7 +70,7 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
   const std::vector<BatchResult> results = diffbot_bringup::runBatch(config, runs);
 
   const std::string summary_path = results_dir + "/" + diffbot_bringup::kSummaryFileName;
-  ASSERT_TRUE(diffbot_test::waitFor([&] { return std::filesystem::exists(summary_path); }, kScenarioTimeout))
+  ASSERT_TRUE(diffbot_testing::waitFor([&] { return std::filesystem::exists(summary_path); }, kScenarioTimeout))
       << "no " << summary_path << " within " << kScenarioTimeout << " s";
   const diffbot_test::CsvTable summary = diffbot_test::readCsv(summary_path);
   ASSERT_TRUE(summary.ok);
@@ -115,10 +116,4 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "batch_engine_nodes_test");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("batch_engine_nodes_test")

@@ -34,6 +34,9 @@
 #include <vector>
 
 #include "diffbot_msgs/planar.h"
+#include "diffbot_testing/goals.h"
+#include "diffbot_testing/main.h"
+#include "diffbot_testing/wait.h"
 
 namespace
 {
@@ -65,44 +68,18 @@ double yawOf(const geometry_msgs::Quaternion& q)
   return tf2::getYaw(q);
 }
 
-geometry_msgs::PoseStamped makeGoal(double x, double y, double yaw, const std::string& frame = "odom")
-{
-  geometry_msgs::PoseStamped goal;
-  goal.header.frame_id = frame;
-  goal.pose.position.x = x;
-  goal.pose.position.y = y;
-  tf2::Quaternion rotation;
-  rotation.setRPY(0.0, 0.0, yaw);
-  goal.pose.orientation = tf2::toMsg(rotation);
-  return goal;
-}
+using diffbot_testing::makeActionGoal;
+using diffbot_testing::makeGoal;
 
-diffbot_msgs::GoToPoseGoal makeActionGoal(const geometry_msgs::PoseStamped& pose)
+/// Spins until the condition holds or the wall deadline passes (no simulated time passes).
+bool waitFor(const std::function<bool()>& condition, double timeout)
 {
-  diffbot_msgs::GoToPoseGoal goal;
-  goal.target_pose = pose;
-  return goal;
+  return diffbot_testing::waitFor(condition, timeout, kWallPerStep);
 }
 
 bool contains(const std::string& text, const std::string& word)
 {
   return text.find(word) != std::string::npos;
-}
-
-/// Spins until the condition holds or the wall deadline passes (no simulated time passes).
-bool waitWall(const std::function<bool()>& condition, double timeout)
-{
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-  while (ros::ok() && ros::WallTime::now() < deadline)
-  {
-    ros::spinOnce();
-    if (condition())
-    {
-      return true;
-    }
-    ros::WallDuration(kWallPerStep).sleep();
-  }
-  return false;
 }
 
 /// The fake world: clock, odometry of a kinematic robot, and what the controller sends back.
@@ -292,7 +269,7 @@ protected:
     // Action clients wait for a valid (non-zero) sim time: publish the clock until this node sees it.
     rosgraph_msgs::Clock clock;
     clock.clock = ros::Time(world_->time_);
-    waitWall(
+    waitFor(
         [&] {
           world_->clock_pub_.publish(clock);
           return !ros::Time::now().isZero();
@@ -312,7 +289,7 @@ protected:
   void SetUp() override
   {
     World& w = *world_;
-    ASSERT_TRUE(waitWall(
+    ASSERT_TRUE(waitFor(
         [&] {
           return w.clock_pub_.getNumSubscribers() > 0 && w.odom_pub_.getNumSubscribers() > 0 &&
                  w.goal_pub_.getNumSubscribers() > 0 && w.wheel_sub_.getNumPublishers() > 0 &&
@@ -596,7 +573,7 @@ TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds
     const ros::Time tick(w.time_);
     if (static_cast<int64_t>(tick.toNSec()) % kControlPeriodNs == 0)
     {
-      missed += waitWall([&] { return !w.wheel_stamps_.empty() && w.wheel_stamps_.back() >= tick; },
+      missed += waitFor([&] { return !w.wheel_stamps_.empty() && w.wheel_stamps_.back() >= tick; },
                          kLockstepWait) ? 0 : 1;
     }
   }
@@ -619,7 +596,7 @@ TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds
 TEST_F(PostureControllerNode, GainsAndTolerancesAreReconfigurableAndInvalidValuesRefused)
 {
   World& w = *world_;
-  ASSERT_TRUE(waitWall([&] { return w.reconfigure_.exists(); }, kStartupTimeout));
+  ASSERT_TRUE(waitFor([&] { return w.reconfigure_.exists(); }, kStartupTimeout));
   w.moving_ = false;  // a frozen robot: the commands depend on the gains only
   w.placeRobot(0.0, 0.0, 0.0);
   w.goal_pub_.publish(makeGoal(0.05, 0.0, 0.0));  // rho 0.05 straight ahead: v = K1 rho, omega = 0
@@ -734,10 +711,4 @@ TEST_F(PostureControllerNode, BadParametersExitNonZeroWithOneLineNamingTheKey)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_posture_controller_node");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
-}
+DIFFBOT_ROSTEST_MAIN("test_posture_controller_node")
