@@ -2,7 +2,7 @@
 # III.A) and a few goals of other orientations, each run through the nodes in lockstep (the scenario
 # runner) and through the batch engine. Same layout as config/four_points.yaml. G cannot be reached
 # in its time limit: its verdict is compared (the runner's rows of a goal out of time depend on the
-# message timing, see batch_engine_nodes_test.cpp).
+# message timing, see test_batch_engine_nodes.cpp).
 name: batch_engine_points
 start: {x: 0.0, y: 0.0, yaw: 0.0}
 goals:

@@ -3,7 +3,7 @@
   diffbot: robot description of the differential-drive robot of Cerkala et al. (2015).
 
   Plain URDF (no xacro on Debian): every physical number below is DUPLICATED from
-  config/diffbot.yaml, the one source of truth. test/description_urdf_test.cpp fails when the
+  config/diffbot.yaml, the one source of truth. test/test_description_urdf.cpp fails when the
   two disagree; change both together.
 
     wheel_radius           0.033    -> wheel cylinders radius, wheel joint origin z

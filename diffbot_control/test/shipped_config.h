@@ -7,7 +7,7 @@
 //   (DIFFBOT_CONTROLLER_YAML_PATH from CMake; $DIFFBOT_CONTROLLER_YAML overrides it);
 // - the robot's YAML, diffbot_bringup/config/diffbot.yaml: wheel geometry and max_wheel_speed
 //   (DIFFBOT_YAML_PATH from CMake; $DIFFBOT_YAML overrides it, as in
-//   diffbot_bringup/test/description_urdf_test.cpp).
+//   diffbot_bringup/test/test_description_urdf.cpp).
 // ROS-free (yaml-cpp only).
 
 #include <gtest/gtest.h>
