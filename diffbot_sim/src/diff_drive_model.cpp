@@ -94,15 +94,65 @@ bool DiffDriveModel::stepVelocities(double dt)
   return true;
 }
 
+namespace
+{
+/// The derivative of the state at one RK4 stage (eq 1, 14-16); x, y and the wheel angles do not
+/// enter it, so a stage needs only phi, v and omega.
+struct StageRate
+{
+  double x, y, phi, v, omega, theta_r, theta_l;
+};
+}  // namespace
+
 bool DiffDriveModel::step(double dt)
 {
   if (!std::isfinite(dt) || dt <= 0.0)
   {
     return false;
   }
-  const Vector next = rk4Step([this](const Vector& s) { return derivative(s); }, toVector(state_), dt);
-  state_ = fromVector(next);
-  state_.phi = wrapAngle(state_.phi);
+  // rk4Step() over derivative(), written out per component: the same floating-point operations in
+  // the same order (so the same bits, see test_diff_drive_model's WrittenOutStepIsTheGenericRk4),
+  // without 7-vector temporaries, and with the wheel speeds computed once per stage.
+  const double r = params_.wheel_radius;
+  const double half_track = params_.wheel_separation / 2.0;
+  const double gain = params_.wheel_loop_gain;
+  const double max_force = params_.max_traction_force;
+  const double mc_d = params_.chassis_mass * params_.com_offset;
+  const auto rate = [&](double phi, double v, double omega) {
+    const double half_track_rate = omega * params_.wheel_separation / 2.0;  // as wheelSpeedsFromBody()
+    const double wheel_r = (v + half_track_rate) / r;
+    const double wheel_l = (v - half_track_rate) / r;
+    const double force_r = tractionForce(gain, max_force, reference_.right, wheel_r);  // eq 16
+    const double force_l = tractionForce(gain, max_force, reference_.left, wheel_l);
+    StageRate k;
+    k.x = v * std::cos(phi);  // eq 1
+    k.y = v * std::sin(phi);
+    k.phi = omega;
+    k.v = (force_r + force_l + mc_d * omega * omega) / effective_mass_;                  // eq 14
+    k.omega = (half_track * (force_r - force_l) - mc_d * omega * v) / effective_inertia_;  // eq 15
+    k.theta_r = wheel_r;
+    k.theta_l = wheel_l;
+    return k;
+  };
+  const double half_dt = 0.5 * dt;
+  const ModelState& s = state_;
+  const StageRate k1 = rate(s.phi, s.v, s.omega);
+  const StageRate k2 = rate(s.phi + half_dt * k1.phi, s.v + half_dt * k1.v, s.omega + half_dt * k1.omega);
+  const StageRate k3 = rate(s.phi + half_dt * k2.phi, s.v + half_dt * k2.v, s.omega + half_dt * k2.omega);
+  const StageRate k4 = rate(s.phi + dt * k3.phi, s.v + dt * k3.v, s.omega + dt * k3.omega);
+  const double sixth_dt = dt / 6.0;
+  const auto advance = [&](double value, double StageRate::*component) {
+    return value + sixth_dt * (k1.*component + 2.0 * k2.*component + 2.0 * k3.*component + k4.*component);
+  };
+  ModelState next;
+  next.x = advance(s.x, &StageRate::x);
+  next.y = advance(s.y, &StageRate::y);
+  next.phi = wrapAngle(advance(s.phi, &StageRate::phi));
+  next.v = advance(s.v, &StageRate::v);
+  next.omega = advance(s.omega, &StageRate::omega);
+  next.theta_r = advance(s.theta_r, &StageRate::theta_r);
+  next.theta_l = advance(s.theta_l, &StageRate::theta_l);
+  state_ = next;
   return true;
 }
 

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "default_params.h"
+#include "generic_step.h"
 #include "diffbot_sim/diff_drive_model.h"
 #include "diffbot_sim/simulator.h"
 
@@ -33,6 +34,21 @@ void BM_ModelStep(benchmark::State& state)
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ModelStep);
+
+/// The baseline: the same step as rk4Step() over the 7-vector derivative() (the model's step before
+/// it was written out; the same bits, see test_diff_drive_model).
+void BM_ModelStepGenericRk4(benchmark::State& state)
+{
+  DiffDriveModel model(defaultParams());
+  model.setWheelReferences(kCommand);
+  for (auto _ : state)
+  {
+    model.setState(diffbot_sim::test::genericRk4Step(model, kStep));
+    benchmark::DoNotOptimize(model);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ModelStepGenericRk4);
 
 /// One simulated second at physics_rate 1000 Hz: what the node does per simulated second.
 void BM_SimulatedSecond(benchmark::State& state)

@@ -13,6 +13,7 @@
 #include "default_params.h"
 #include "diffbot_sim/diff_drive_model.h"
 #include "diffbot_sim/rk4.h"
+#include "generic_step.h"
 
 namespace diffbot_sim
 {
@@ -340,6 +341,49 @@ TEST(DiffDriveModel, MatrixFormMatchesEq14And15)
     }
     std::printf("[ INFO     ] eq 5-9 vs eq 14-15 (d = %.3f m): worst relative difference %.2e\n", p.com_offset,
                 worst);
+  }
+}
+
+// ---- the written-out step ------------------------------------------------------------------------
+
+TEST(DiffDriveModelStep, WrittenOutStepIsTheGenericRk4BitForBit)
+{
+  // step() is rk4Step() over derivative() written out per component; it must give the same bits,
+  // step after step, through saturation, reversals, spins that wrap phi, and with d > 0 and d < 0.
+  struct Segment
+  {
+    WheelSpeeds reference;  // [rad/s]
+    long steps;             // [steps of kNodeStep]
+  };
+  const Segment kProfile[] = {
+    { { 6.0, 6.0 }, 800 },     // saturated start, straight
+    { { 5.0, 2.0 }, 1500 },    // arc
+    { { -6.0, -6.0 }, 1200 },  // reversal, saturated
+    { { 6.0, -6.0 }, 3000 },   // spin: phi wraps several times
+    { { -1.0, 4.0 }, 2000 },   // reverse arc the other way
+    { { 0.0, 0.0 }, 1500 },    // coast to rest
+  };
+  constexpr double kComOffsets[] = { -0.02, 0.03 };  // d behind and ahead of the axle [m]
+  for (const double com_offset : kComOffsets)
+  {
+    ModelParams params = defaultParams();
+    params.com_offset = com_offset;
+    DiffDriveModel model(params);
+    ASSERT_TRUE(model.setPose(0.3, -0.2, 3.0));
+    long compared = 0;
+    for (const Segment& segment : kProfile)
+    {
+      ASSERT_TRUE(model.setWheelReferences(segment.reference));
+      for (long i = 0; i < segment.steps; ++i, ++compared)
+      {
+        const ModelState expected = test::genericRk4Step(model, kNodeStep);
+        ASSERT_TRUE(model.step(kNodeStep));
+        const ModelState& got = model.state();
+        ASSERT_EQ(DiffDriveModel::toVector(got), DiffDriveModel::toVector(expected))
+            << "d = " << com_offset << " m, step " << compared;
+      }
+    }
+    EXPECT_GT(std::abs(model.state().theta_r - model.state().theta_l), 2.0 * M_PI) << "the spin did not wrap phi";
   }
 }
 

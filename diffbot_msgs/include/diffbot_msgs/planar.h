@@ -84,6 +84,10 @@ inline BodyVelocity bodyFromWheelSpeeds(const WheelSpeeds& wheels, double wheel_
  */
 inline double wrapAngle(double angle)
 {
+  if (angle > -M_PI && angle <= M_PI)
+  {
+    return angle;  // already wrapped: remainder() would return it unchanged, at a libm call's cost
+  }
   if (!std::isfinite(angle))
   {
     return angle;
