@@ -64,10 +64,17 @@ add_dependencies(${PROJECT_NAME}_scenario ${catkin_EXPORTED_TARGETS})
 find_package(diffbot_control REQUIRED)
 find_package(Threads REQUIRED)
 include_directories(${diffbot_control_INCLUDE_DIRS})
-add_library(${PROJECT_NAME}_batch STATIC src/batch_engine.cpp)
+add_library(${PROJECT_NAME}_batch STATIC src/batch_engine.cpp src/sweep.cpp)
 target_link_libraries(${PROJECT_NAME}_batch ${PROJECT_NAME}_scenario ${diffbot_control_LIBRARIES} ${catkin_LIBRARIES}
   ${YAML_CPP_LIBRARIES} Threads::Threads)
 add_dependencies(${PROJECT_NAME}_batch ${catkin_EXPORTED_TARGETS})
+
+# rosrun diffbot_bringup sweep: starts on a grid (config/sweeps/*.yaml) or a scenario's goals, by the
+# batch engine; the maps by scripts/plot_sweep.py.
+add_executable(sweep src/sweep_main.cpp)
+target_link_libraries(sweep ${PROJECT_NAME}_batch ${catkin_LIBRARIES})
+add_dependencies(sweep ${catkin_EXPORTED_TARGETS})
+install(TARGETS sweep RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The scenario runner node of the four-point experiment (launch/four_points.launch).
 add_executable(scenario_runner src/scenario_runner.cpp src/scenario_runner_node.cpp)
@@ -99,7 +106,7 @@ add_dependencies(path_publisher ${catkin_EXPORTED_TARGETS})
 target_link_libraries(path_publisher ${catkin_LIBRARIES})
 install(TARGETS path_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Fig. 6-8 from a results directory; rviz recording of a bag on a virtual display
-catkin_install_python(PROGRAMS scripts/plot_results.py scripts/fleet_goals.py scripts/diffbot_description.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/plot_results.py scripts/plot_sweep.py scripts/fleet_goals.py scripts/diffbot_description.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/record_rviz.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch rviz urdf
@@ -171,6 +178,16 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(batch_engine_test ${PROJECT_NAME}_batch)
   target_compile_definitions(batch_engine_test PRIVATE DIFFBOT_ROBOT_YAML_PATH="${PROJECT_SOURCE_DIR}/config/diffbot.yaml"
     DIFFBOT_CONTROLLER_YAML_PATH="${batch_controller_yaml}")
+
+  # The sweep: the grid file, its runs, the paper points on the shipped grid, the tool end to end.
+  catkin_add_gtest(sweep_test test/test_sweep.cpp)
+  target_link_libraries(sweep_test ${PROJECT_NAME}_batch)
+  add_dependencies(sweep_test sweep)
+  target_compile_definitions(sweep_test PRIVATE DIFFBOT_ROBOT_YAML_PATH="${PROJECT_SOURCE_DIR}/config/diffbot.yaml"
+    DIFFBOT_CONTROLLER_YAML_PATH="${batch_controller_yaml}"
+    DIFFBOT_FOUR_POINTS_YAML_PATH="${PROJECT_SOURCE_DIR}/config/four_points.yaml"
+    DIFFBOT_DEFAULT_GRID_PATH="${PROJECT_SOURCE_DIR}/config/sweeps/default.yaml"
+    SWEEP_EXE="$<TARGET_FILE:sweep>")
 
   # Bound to the nodes: four_points.launch in lockstep and the batch engine on the same starts
   # (test/batch_engine_points.yaml: the four paper points and three more), the same summary rows to the bit.

@@ -346,6 +346,7 @@ void simulate(const EngineConfig& config, const BatchRun& run, BatchResult& resu
   int64_t start_ns = -1;
   int64_t reached_ns = -1;
   std::vector<Sample> samples;
+  bool driven = false;  // an active tick has commanded the robot
   while (reached_ns < 0)
   {
     sim.advancePeriod();
@@ -381,6 +382,11 @@ void simulate(const EngineConfig& config, const BatchRun& run, BatchResult& resu
         result.max_wheel_speed =
             std::max({ result.max_wheel_speed, std::abs(command.wheels.right), std::abs(command.wheels.left) });
         result.limited = result.limited || command.scale < 1.0;
+        if (!driven)
+        {
+          driven = true;
+          result.started_in_reverse = command.body.v < 0.0;
+        }
       }
     }
     if (start_ns >= 0 && odom.stamp_ns >= start_ns)
@@ -406,6 +412,11 @@ void simulate(const EngineConfig& config, const BatchRun& run, BatchResult& resu
   const bool reached = reached_ns >= 0;
   result.summary =
       summarize(goal, samples, reached, reached ? diffbot_control::nsToSeconds(reached_ns - start_ns) : kNaN);
+  result.simulated_time = sim.time();
+  if (run.keep_path)
+  {
+    result.path = std::move(samples);
+  }
 }
 }  // namespace
 
@@ -438,7 +449,8 @@ BatchResult runOne(const EngineConfig& config, const BatchRun& run)
 }
 
 
-std::vector<BatchResult> runBatch(const EngineConfig& config, const std::vector<BatchRun>& runs, unsigned threads)
+std::vector<BatchResult> runBatch(const EngineConfig& config, const std::vector<BatchRun>& runs, unsigned threads,
+                                  const BatchProgress& progress)
 {
   std::vector<BatchResult> results(runs.size());
   if (threads == 0)
@@ -447,10 +459,16 @@ std::vector<BatchResult> runBatch(const EngineConfig& config, const std::vector<
   }
   threads = static_cast<unsigned>(std::min<size_t>(threads, std::max<size_t>(runs.size(), 1)));
   std::atomic<size_t> next{ 0 };
+  std::atomic<size_t> finished{ 0 };
   const auto work = [&] {
     for (size_t i = next++; i < runs.size(); i = next++)
     {
       results[i] = runOne(config, runs[i]);  // each slot written by one thread only
+      const size_t done = ++finished;
+      if (progress)
+      {
+        progress(done);
+      }
     }
   };
   std::vector<std::thread> pool;
@@ -481,6 +499,8 @@ std::string formatBatchRow(const BatchRun& run, const BatchResult& result)
     row += "," + formatNumber(value);
   }
   row += result.limited ? ",1" : ",0";
+  row += result.started_in_reverse ? ",1" : ",0";
+  row += "," + formatNumber(result.simulated_time);
   return row;
 }
 

@@ -2,6 +2,8 @@
 
 #include "diffbot_bringup/scenario.h"
 
+#include "yaml_fields.h"
+
 #include <diffbot_msgs/planar.h>
 #include <yaml-cpp/yaml.h>
 
@@ -18,14 +20,9 @@
 
 namespace diffbot_bringup
 {
-namespace
+namespace yaml_fields
 {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-/// Longest shortest-round-trip text of a double, sign and exponent included, with room [chars].
-constexpr size_t kNumberBufferSize = 32;
-
-/// Reads a required finite number `key` of a map node; returns an error line or empty.
 std::string readNumber(const YAML::Node& map, const std::string& key, const std::string& where, double& value)
 {
   const YAML::Node node = map[key];
@@ -52,7 +49,6 @@ std::string readNumber(const YAML::Node& map, const std::string& key, const std:
   return "";
 }
 
-/// Rejects keys of a map node that are not in the allowed list (catches typos).
 std::string checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where)
 {
   for (const auto& entry : map)
@@ -91,6 +87,33 @@ bool isValidGoalName(const std::string& name)
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
   });
 }
+
+std::string readTextFile(const std::string& path, std::string& text)
+{
+  std::ifstream file(path);
+  if (!file)
+  {
+    return std::string("cannot read '") + path + "': " + std::strerror(errno);
+  }
+  std::stringstream content;
+  content << file.rdbuf();
+  text = content.str();
+  return "";
+}
+
+}  // namespace yaml_fields
+
+namespace
+{
+using yaml_fields::checkKeys;
+using yaml_fields::isValidGoalName;
+using yaml_fields::readNumber;
+using yaml_fields::readPose;
+
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// Longest shortest-round-trip text of a double, sign and exponent included, with room [chars].
+constexpr size_t kNumberBufferSize = 32;
 
 std::string parseGoal(const YAML::Node& node, size_t index, ScenarioGoal& goal)
 {
@@ -197,14 +220,13 @@ std::string parseScenario(const std::string& yaml_text, Scenario& scenario)
 
 std::string loadScenarioFile(const std::string& path, Scenario& scenario)
 {
-  std::ifstream file(path);
-  if (!file)
+  std::string text;
+  const std::string read_error = yaml_fields::readTextFile(path, text);
+  if (!read_error.empty())
   {
-    return "cannot read scenario file '" + path + "': " + std::strerror(errno);
+    return "scenario file: " + read_error;
   }
-  std::stringstream text;
-  text << file.rdbuf();
-  const std::string error = parseScenario(text.str(), scenario);
+  const std::string error = parseScenario(text, scenario);
   return error.empty() ? "" : "scenario file '" + path + "': " + error;
 }
 

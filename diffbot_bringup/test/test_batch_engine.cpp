@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -66,7 +67,8 @@ bool sameBits(const BatchResult& a, const BatchResult& b)
          same(s.target.y, t.target.y) && same(s.target.yaw, t.target.yaw) && same(s.time_to_reach, t.time_to_reach) &&
          same(s.position_error, t.position_error) && same(s.yaw_error, t.yaw_error) &&
          same(s.path_length, t.path_length) && same(s.min_v, t.min_v) && same(a.max_wheel_speed, b.max_wheel_speed) &&
-         a.limited == b.limited && a.ticks == b.ticks;
+         a.limited == b.limited && a.ticks == b.ticks && a.started_in_reverse == b.started_in_reverse &&
+         same(a.simulated_time, b.simulated_time);
 }
 
 TEST(BatchEngine, readsTheShippedConfig)
@@ -125,7 +127,47 @@ TEST(BatchEngine, paperPointsAreReachedAndAReversesFirst)
     // A whole number of control periods from the first tick, ticks counted from that tick.
     EXPECT_EQ(results[i].ticks - 1,
               static_cast<size_t>(std::lround(s.time_to_reach * shippedConfig().controller.control_rate)));
+    // A and D lie behind: the law's first command already backs up; B and C it drives forward.
+    EXPECT_EQ(results[i].started_in_reverse, behind);
+    // The run's clock ends at the tick that reached the goal (the first tick is at one period).
+    EXPECT_NEAR(results[i].simulated_time, s.time_to_reach + 1.0 / shippedConfig().controller.control_rate, 1e-9);
+    EXPECT_TRUE(results[i].path.empty()) << "no path kept unless asked";
   }
+}
+
+TEST(BatchEngine, aKeptPathIsTheRunnersRows)
+{
+  BatchRun run = paperRuns().front();
+  run.keep_path = true;
+  const BatchResult result = runOne(shippedConfig(), run);
+  ASSERT_TRUE(result.summary.reached);
+  ASSERT_FALSE(result.path.empty());
+  const Sample& first = result.path.front();
+  const Sample& last = result.path.back();
+  EXPECT_EQ(first.t, 0.0);
+  EXPECT_NEAR(first.x, 0.0, 1e-3);  // one period after the start, at rest
+  EXPECT_DOUBLE_EQ(last.t, result.summary.time_to_reach);
+  EXPECT_NEAR(last.x, run.goal.x, shippedConfig().controller.xy_tolerance);
+  EXPECT_NEAR(last.y, run.goal.y, shippedConfig().controller.xy_tolerance);
+  // One row per odometry period, as the runner records them.
+  const double odom_period = 1.0 / shippedConfig().sim.odom_rate;
+  EXPECT_EQ(result.path.size(), static_cast<size_t>(std::lround(last.t / odom_period)) + 1);
+}
+
+TEST(BatchEngine, progressCountsEveryRunOnce)
+{
+  const std::vector<BatchRun> runs = paperRuns();
+  std::atomic<size_t> calls{ 0 };
+  std::atomic<size_t> largest{ 0 };
+  runBatch(shippedConfig(), runs, 2, [&](size_t finished) {
+    ++calls;
+    size_t seen = largest.load();
+    while (finished > seen && !largest.compare_exchange_weak(seen, finished))
+    {
+    }
+  });
+  EXPECT_EQ(calls.load(), runs.size());
+  EXPECT_EQ(largest.load(), runs.size());
 }
 
 TEST(BatchEngine, resultsDoNotDependOnTheThreadCount)

@@ -27,6 +27,7 @@
 #include <diffbot_sim/simulator.h>
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,7 @@ namespace diffbot_bringup
 ///        of the scenario runner from "reached" to "min_v", with the start pose before them.
 constexpr const char* kBatchCsvHeader =
     "run,start_x,start_y,start_yaw,goal_x,goal_y,goal_yaw,reached,time_to_reach,position_error,yaw_error,"
-    "path_length,min_v,max_wheel_speed,limited";
+    "path_length,min_v,max_wheel_speed,limited,started_in_reverse,simulated_time";
 
 /**
  * \brief Everything a run needs besides its poses: the robot, the simulator's timing and the
@@ -90,6 +91,7 @@ struct BatchRun
   Pose2D start;             ///< where the robot starts, at rest [m, m, rad]
   Pose2D goal;              ///< the goal posture [m, m, rad]
   double time_limit = 0.0;  ///< from the goal's first controller tick, finite and > 0 [s, sim time]
+  bool keep_path = false;   ///< keep the runner's rows of the run in BatchResult::path
 
   /// \brief Empty when the poses are finite and time_limit finite and > 0; otherwise one line naming the field.
   std::string validate() const;
@@ -105,6 +107,11 @@ struct BatchResult
   double max_wheel_speed = 0.0;  ///< largest |wheel speed| commanded while driving the goal [rad/s]
   bool limited = false;          ///< a command was scaled by the velocity limits (WheelCommand::scale < 1)
   std::size_t ticks = 0;         ///< control ticks from the goal's first to its last [-]
+  /// The first command that drove the robot asked for v < 0: the law starts the run in reverse.
+  bool started_in_reverse = false;
+  double simulated_time = 0.0;   ///< simulated time of the run, from the start to its last step [s]
+  /// The runner's rows (t, x, y, phi, v, omega; wheel columns zero) when BatchRun::keep_path, else empty.
+  std::vector<Sample> path;
 };
 
 /**
@@ -116,16 +123,21 @@ struct BatchResult
  */
 BatchResult runOne(const EngineConfig& config, const BatchRun& run);
 
+/// \brief Told after each run with the number of runs finished so far [-]; called from the worker
+///        thread that finished it, so it must be thread-safe (e.g. only store in an atomic).
+using BatchProgress = std::function<void(std::size_t finished)>;
+
 /**
  * \brief Simulates every run, on `threads` threads; the results are in the order of `runs` and do not
  *        depend on the number of threads (each run is independent and deterministic).
  * \param config the configuration
  * \param runs the runs
  * \param threads worker threads; 0: std::thread::hardware_concurrency()
+ * \param progress called after each run (may be empty)
  * \return one result per run, in the order of `runs`
  */
 std::vector<BatchResult> runBatch(const EngineConfig& config, const std::vector<BatchRun>& runs,
-                                  unsigned threads = 0);
+                                  unsigned threads = 0, const BatchProgress& progress = {});
 
 /// \brief CSV row of a run and its result (see kBatchCsvHeader), without the newline; numbers as formatNumber().
 std::string formatBatchRow(const BatchRun& run, const BatchResult& result);
