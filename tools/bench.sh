@@ -3,8 +3,9 @@
 #   model step and simulated second (Google Benchmark, one core), roscpp ping-pong round trip,
 #   real-time factor of the simulator alone and with the controller in its own process or as
 #   nodelets in one manager (paced and lockstep), peak memory of each node, fleets of 1, 10 and 100
-#   robots (RTF, wall time per simulated second, CPU), a fleet of 100 sent to goals, and the
-#   four-point experiment end to end.
+#   robots (RTF, wall time per simulated second, CPU), a fleet of 100 sent to goals, the
+#   four-point experiment end to end, and the sweep's batch engine (runs and simulated
+#   robot-seconds per wall second, on 1 and 2 threads).
 #   tools/bench.sh            full run (a few minutes)
 #   tools/bench.sh --smoke    short windows: checks that every benchmark runs and the table is complete
 # Either way the script fails (exit 1, "bench: FAILED: ..." naming the row) when a measurement
@@ -23,9 +24,11 @@ export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
 out="${BENCH_RESULTS:-$root/results}"
 smoke=0; [ "${1:-}" = "--smoke" ] && smoke=1
-window=5; pings=5000; min_time=0.5; fleets="1 10 100"; big=100
+window=5; pings=5000; min_time=0.5; fleets="1 10 100"; big=100; repetitions=5
+sweep_grid="$root/diffbot_bringup/config/sweeps/bench.yaml"
 # The smoke run has every row of the table, with small fleets so it stays short.
-if [ $smoke = 1 ]; then window=1; pings=500; min_time=0.05; fleets="1 2 3"; big=3; fi
+if [ $smoke = 1 ]; then window=1; pings=500; min_time=0.05; fleets="1 2 3"; big=3; repetitions=3
+  sweep_grid="$root/diffbot_bringup/config/sweeps/default.yaml"; fi
 mkdir -p "$out"
 set +u; source "$ws/devel/setup.bash"; set -u
 csv="$out/bench.csv"
@@ -58,13 +61,18 @@ echo "bench: $(date -u +%Y-%m-%dT%H:%MZ) on $(nproc) cores ($(uname -m)), result
 # 1. Model (Google Benchmark, pinned to one core).
 bench="$ws/devel/lib/diffbot_sim/bench_diff_drive_model"
 [ -x "$bench" ] || fail "$bench not built"
-taskset -c 0 "$bench" --benchmark_min_time="$min_time" --benchmark_out="$out/bench_model.json" \
+# Every benchmark repeated; the rows are the medians. The generic RK4 is the step as it was
+# (rk4Step over the 7-vector derivative, the same bits): the baseline, measured in the same run.
+taskset -c 0 "$bench" --benchmark_min_time="$min_time" --benchmark_repetitions="$repetitions" \
+  --benchmark_report_aggregates_only=true --benchmark_out="$out/bench_model.json" \
   --benchmark_out_format=json >/dev/null 2>&1 || fail "bench_diff_drive_model"
-/usr/bin/python3 - "$out/bench_model.json" >>"$csv.tmp" <<'PY' || fail "reading bench_model.json"
+/usr/bin/python3 - "$out/bench_model.json" >"$csv.tmp" <<'PY' || fail "reading bench_model.json"
 import json, sys
-runs = {b['name']: b for b in json.load(open(sys.argv[1]))['benchmarks']}
+runs = {b['run_name']: b for b in json.load(open(sys.argv[1]))['benchmarks'] if b.get('aggregate_name') == 'median'}
 scale = {'ns': 1.0, 'us': 1e3, 'ms': 1e6}
-for name, label, unit, div in [('BM_ModelStep', 'model step (RK4; CPU)', 'ns', 1.0),
+for name, label, unit, div in [('BM_ModelStep', 'model step (RK4; CPU; median)', 'ns', 1.0),
+                               ('BM_ModelStepGenericRk4', 'model step before: generic 7-vector RK4 (CPU; median)', 'ns', 1.0),
+                               ('BM_StepTrigonometry', 'of a step: its 4 sin/cos pairs (CPU; median)', 'ns', 1.0),
                                ('BM_SimulatedSecond', 'one simulated second at 1 kHz (CPU)', 'us', 1e3),
                                ('BM_SimulatorPeriod', 'simulator period: 10 steps + watchdog (CPU)', 'us', 1e3)]:
     b = runs[name]
@@ -185,6 +193,28 @@ t = [float(m.group(1)) for line in sys.stdin if "scenario_runner: " in line
      for m in [re.search(r"\[ INFO\] \[([0-9.]+)", line)] if m]
 print(f"{(t[-1] - t[0]) * 1000:.0f}" if len(t) > 1 else "nan")')
 row "four-point experiment: first goal to last result" "$goals_ms" ms
+# 7. The sweep: the batch engine in-process (no messages), the fixed grid of
+#    config/sweeps/bench.yaml (13448 runs, 72,000 simulated robot-seconds; the smoke run takes
+#    the smaller default grid), on 2 threads and on 1.
+sweep_row() {  # threads
+  local r
+  r=$(rosrun diffbot_bringup sweep --grid "$sweep_grid" --threads "$1" --no-png --output "$out/bench_sweep_$1" 2>&1) ||
+    fail "sweep on $1 threads: $r"
+  echo "$r" | grep -q " 0 not;" || fail "sweep on $1 threads: a run did not reach its goal: $r"
+  local robot_s wall runs_s rate per
+  robot_s=$(echo "$r" | sed -nE 's/.* ([0-9.]+) robot-seconds simulated.*/\1/p')
+  wall=$(echo "$r" | sed -nE 's/.* in ([0-9.]+) s wall.*/\1/p')
+  runs_s=$(echo "$r" | sed -nE 's/.*: ([0-9.]+) runs\/s.*/\1/p')
+  rate=$(echo "$r" | sed -nE 's/.* ([0-9.]+) robot-s\/s.*/\1/p')
+  per=$(echo "$r" | sed -nE 's/.*\(([0-9.]+) per thread\).*/\1/p')
+  row "sweep on $1 thread(s): simulated robot-seconds of the grid" "$robot_s" s
+  row "sweep on $1 thread(s): wall time" "$wall" s
+  row "sweep on $1 thread(s): runs per second" "$runs_s" "1/s"
+  row "sweep on $1 thread(s): simulated robot-seconds per wall second" "$rate" x
+  row "sweep on $1 thread(s): the same per thread" "$per" x
+}
+sweep_row 2
+sweep_row 1
 rows=$(($(wc -l <"$csv") - 1))
 echo "bench: $rows rows"
-[ "$rows" -ge 52 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
+[ "$rows" -ge 64 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"

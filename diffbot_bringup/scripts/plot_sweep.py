@@ -32,6 +32,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
 
 NUMBER_COLUMNS = ["start_x", "start_y", "start_yaw", "goal_x", "goal_y", "goal_yaw", "time_to_reach",
                   "path_length", "min_v", "max_wheel_speed", "simulated_time"]
@@ -39,6 +40,7 @@ FLAG_COLUMNS = ["reached", "limited", "started_in_reverse"]
 PANEL_COLUMNS = 4          # panels per row of a map
 PANEL_SIZE = 3.2           # inches per panel
 NOT_REACHED_COLOUR = "0.75"
+DISCRETE_COLOURS = ["#3b6fb6", "#c0392b"]  # the two values of a yes/no map
 ANGLE_DECIMALS = 6         # headings equal to this many decimals are one panel [rad]
 
 
@@ -109,10 +111,10 @@ def scenario_marks(path, goal):
 
 
 def draw_goal(ax, goal):
-    length = 0.06 * (ax.get_xlim()[1] - ax.get_xlim()[0])
+    length = 0.1 * (ax.get_xlim()[1] - ax.get_xlim()[0])
     ax.annotate("", xy=(goal[0] + length * math.cos(goal[2]), goal[1] + length * math.sin(goal[2])),
-                xytext=(goal[0], goal[1]), arrowprops=dict(arrowstyle="-|>", color="red", lw=2))
-    ax.plot(goal[0], goal[1], "o", color="red", ms=4)
+                xytext=(goal[0], goal[1]), arrowprops=dict(arrowstyle="-|>", color="red", lw=2.5))
+    ax.plot(goal[0], goal[1], "o", color="red", ms=5)
 
 
 def heading_arrow(ax, yaw):
@@ -144,7 +146,7 @@ def grid_map(rows, name, title, value, path, marks, cmap="viridis", discrete=Non
     nrows = math.ceil(len(headings) / ncols)
     fig, axes = plt.subplots(nrows, ncols, figsize=(PANEL_SIZE * ncols + 1.2, PANEL_SIZE * nrows + 0.6),
                              squeeze=False, sharex=True, sharey=True)
-    colour_map = plt.get_cmap(cmap).copy()
+    colour_map = ListedColormap(DISCRETE_COLOURS) if discrete else plt.get_cmap(cmap).copy()
     colour_map.set_bad(NOT_REACHED_COLOUR)
     mesh = None
     for k, h in enumerate(headings):
@@ -222,9 +224,9 @@ def main():
                 grid_map(mine, name, "path length [m]", lambda r: r["path_length"] if r["reached"] else None,
                          out + "_path_length.png", marks, cmap="magma")
                 grid_map(mine, name, "first command", lambda r: 1.0 if r["started_in_reverse"] else 0.0,
-                         out + "_reverse.png", marks, cmap="coolwarm", discrete=["forward", "reverse"])
+                         out + "_reverse.png", marks, discrete=["forward", "reverse"])
                 grid_map(mine, name, "result", lambda r: 0.0 if r["reached"] else 1.0,
-                         out + "_failed.png", marks, cmap="RdYlGn_r", discrete=["reached", "not reached"])
+                         out + "_failed.png", marks, discrete=["reached", "not reached"])
             if paths:
                 paths_figure(mine, [p for p in paths if p["gain_set"] == name], name, out + "_paths.png")
             if not is_grid(mine) and not paths:

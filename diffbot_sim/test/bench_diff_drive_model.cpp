@@ -3,6 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "default_params.h"
 #include "generic_step.h"
 #include "diffbot_sim/diff_drive_model.h"
@@ -49,6 +51,27 @@ void BM_ModelStepGenericRk4(benchmark::State& state)
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ModelStepGenericRk4);
+
+/// What bounds the step: the cos and sin of the heading at the four RK4 stages (eq 1), as
+/// the step computes them (one sin/cos pair per stage, the stage angles a little apart).
+void BM_StepTrigonometry(benchmark::State& state)
+{
+  constexpr double kStageTurn = 1e-3;  ///< heading change between stages [rad], about omega dt / 2
+  double phi = 0.3;
+  for (auto _ : state)
+  {
+    double sum = 0.0;
+    for (int stage = 0; stage < 4; ++stage)
+    {
+      const double angle = phi + stage * kStageTurn;
+      sum += std::cos(angle) + std::sin(angle);
+    }
+    benchmark::DoNotOptimize(sum);
+    phi += kStageTurn;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_StepTrigonometry);
 
 /// One simulated second at physics_rate 1000 Hz: what the node does per simulated second.
 void BM_SimulatedSecond(benchmark::State& state)
