@@ -15,6 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
   nav_msgs
   rosbag_storage
   roscpp
+  roslib
   sensor_msgs
   std_srvs
   tf2
@@ -37,6 +38,7 @@ catkin_package(CATKIN_DEPENDS
   nav_msgs
   rosbag_storage
   roscpp
+  roslib
   sensor_msgs
   std_srvs
   tf2

@@ -16,6 +16,7 @@
   <depend>nav_msgs</depend>
   <depend>rosbag_storage</depend>
   <depend>roscpp</depend>
+  <depend>roslib</depend>
   <depend>sensor_msgs</depend>
   <depend>std_srvs</depend>
   <depend>tf2</depend>
