@@ -88,6 +88,19 @@ bool isValidGoalName(const std::string& name)
   });
 }
 
+std::string parseYamlMap(const std::string& text, YAML::Node& root, const std::string& not_a_map)
+{
+  try
+  {
+    root = YAML::Load(text);
+  }
+  catch (const YAML::Exception& e)
+  {
+    return std::string("invalid YAML: ") + e.what();
+  }
+  return root.IsMap() ? "" : not_a_map;
+}
+
 std::string readTextFile(const std::string& path, std::string& text)
 {
   std::ifstream file(path);
@@ -154,19 +167,12 @@ std::string parseGoal(const YAML::Node& node, size_t index, ScenarioGoal& goal)
 std::string parseScenario(const std::string& yaml_text, Scenario& scenario)
 {
   YAML::Node root;
-  try
+  std::string error =
+      yaml_fields::parseYamlMap(yaml_text, root, "the scenario must be a map with keys start and goals");
+  if (error.empty())
   {
-    root = YAML::Load(yaml_text);
+    error = checkKeys(root, {"name", "start", "goals"}, "scenario");
   }
-  catch (const YAML::Exception& e)
-  {
-    return std::string("invalid YAML: ") + e.what();
-  }
-  if (!root.IsMap())
-  {
-    return "the scenario must be a map with keys start and goals";
-  }
-  std::string error = checkKeys(root, {"name", "start", "goals"}, "scenario");
   if (!error.empty())
   {
     return error;

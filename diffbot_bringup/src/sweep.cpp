@@ -225,19 +225,12 @@ std::vector<GainSet> SweepSpec::gainSetsOr(const diffbot_control::PostureGains& 
 std::string parseSweepSpec(const std::string& yaml_text, SweepSpec& spec)
 {
   YAML::Node root;
-  try
+  std::string error = yaml_fields::parseYamlMap(
+      yaml_text, root, "the grid must be a map with keys goal, x, y, yaw, time_limit (and optionally gains)");
+  if (error.empty())
   {
-    root = YAML::Load(yaml_text);
+    error = checkKeys(root, { "goal", "x", "y", "yaw", "time_limit", "gains" }, "grid");
   }
-  catch (const YAML::Exception& e)
-  {
-    return std::string("invalid YAML: ") + e.what();
-  }
-  if (!root.IsMap())
-  {
-    return "the grid must be a map with keys goal, x, y, yaw, time_limit (and optionally gains)";
-  }
-  std::string error = checkKeys(root, { "goal", "x", "y", "yaw", "time_limit", "gains" }, "grid");
   SweepSpec parsed;
   const YAML::Node goal = root["goal"];
   if (error.empty() && (!goal || !goal.IsMap()))

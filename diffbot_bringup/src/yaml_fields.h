@@ -27,6 +27,15 @@ std::string readPose(const YAML::Node& map, const std::string& where, Pose2D& po
 /// \brief True for a non-empty name of letters, digits, '_' or '-' (it names files).
 bool isValidGoalName(const std::string& name);
 
+/**
+ * \brief Parses a YAML document that must be a map.
+ * \param text the document
+ * \param[out] root the map
+ * \param not_a_map the error when the document is not a map
+ * \return "invalid YAML: ..." or not_a_map, or empty
+ */
+std::string parseYamlMap(const std::string& text, YAML::Node& root, const std::string& not_a_map);
+
 /// \brief Reads a whole file; returns "cannot read '<path>': <reason>" or empty.
 std::string readTextFile(const std::string& path, std::string& text);
 
