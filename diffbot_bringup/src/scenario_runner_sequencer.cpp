@@ -205,11 +205,13 @@ std::vector<SequencerAction> GoalSequencer::tick(const SequencerClock& clock, co
       }
       // The limit is judged on the data, not on the clock: at full lockstep speed the runner may
       // read its messages a little after the simulator stamped them, and a clock that has run on
-      // must not end a goal whose rows are still arriving.
+      // must not end a goal whose rows are still arriving. It counts from the goal's first tick,
+      // so not before that tick's controller_state is in: the odometry may arrive first (other
+      // topic, other connection), and a limit counted from the sending would end the goal and its
+      // rows at a stamp that depends on that timing. Without any tick, the wall guard ends it.
       const OdomSample* odom = recorder_.latestOdom();
       const int64_t data_now_ns = odom ? std::min(clock.now_ns, odom->stamp_ns) : clock.now_ns;
-      const int64_t origin_ns = recorder_.start() ? *recorder_.start() : sent_ns_;
-      if (durationToSec(data_now_ns - origin_ns) > goal_.time_limit)
+      if (recorder_.start() && durationToSec(data_now_ns - *recorder_.start()) > goal_.time_limit)
       {
         why_not_ = "time limit of " + formatNumber(goal_.time_limit) + " s (sim) exceeded";
         timed_out_ = true;

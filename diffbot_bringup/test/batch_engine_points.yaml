@@ -1,8 +1,7 @@
 # The starts of the bound-to-the-nodes test (batch_engine_nodes.test): the four paper points (seed,
 # III.A) and a few goals of other orientations, each run through the nodes in lockstep (the scenario
 # runner) and through the batch engine. Same layout as config/four_points.yaml. G cannot be reached
-# in its time limit: its verdict is compared (the runner's rows of a goal out of time depend on the
-# message timing, see test_batch_engine_nodes.cpp).
+# in its time limit: its rows end at its first tick + 0.5 s, in the nodes as in the engine.
 name: batch_engine_points
 start: {x: 0.0, y: 0.0, yaw: 0.0}
 goals:

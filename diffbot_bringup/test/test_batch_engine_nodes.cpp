@@ -3,7 +3,7 @@
 // starts through the batch engine (diffbot_bringup/batch_engine.h) with the same YAML files and
 // requires the same summary.csv rows: the runner writes every number as the shortest text that reads
 // back as the same double, so equal text is equal bits (reached, time_to_reach, position_error,
-// yaw_error, path_length, min_v) for every goal reached; for a goal out of time the verdict.
+// yaw_error, path_length, min_v) for every goal, reached or out of time.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -23,9 +23,6 @@ namespace
 
 /// Wall-clock deadline for the runner's summary.csv (seven goals in lockstep at full speed) [s].
 constexpr double kScenarioTimeout = 200.0;
-
-/// summary.csv fields up to time_to_reach: goal, goal_x, goal_y, goal_yaw, reached, time_to_reach [-].
-constexpr size_t kVerdictFields = 6;
 
 using diffbot_bringup::BatchResult;
 using diffbot_bringup::BatchRun;
@@ -86,28 +83,9 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
     ASSERT_TRUE(static_cast<bool>(std::getline(file, line)));
     EXPECT_EQ(results[i].error, "") << runs[i].name;
     const std::string engine_row = diffbot_bringup::formatSummaryRow(results[i].summary);
-    if (results[i].summary.reached)
-    {
-      EXPECT_EQ(engine_row, line) << "goal " << runs[i].name
-                                  << ": the engine's row (first) differs from the nodes' (second)";
-    }
-    else
-    {
-      // A goal that runs out of time: the runner judges the limit on the odometry as it arrives,
-      // from the goal's sending while the controller_state of its first tick has not come in; its
-      // rows (errors, path, min v) then end at a stamp that depends on the message timing, so only
-      // the verdict is compared: goal, target, reached, time_to_reach (NaN).
-      const auto verdict = [](const std::string& row) {
-        std::string::size_type end = 0;
-        for (size_t field = 0; field < kVerdictFields && end != std::string::npos; ++field)
-        {
-          end = row.find(',', end == 0 ? 0 : end + 1);
-        }
-        return row.substr(0, end);
-      };
-      EXPECT_EQ(verdict(engine_row), verdict(line))
-          << "goal " << runs[i].name << ": the engine's verdict (first) differs from the nodes' (second)";
-    }
+    // Reached or out of time: the rows of both end at a stamp fixed by the goal's first tick.
+    EXPECT_EQ(engine_row, line) << "goal " << runs[i].name
+                                << ": the engine's row (first) differs from the nodes' (second)";
     reached += results[i].summary.reached ? 1 : 0;
   }
   // Both outcomes are compared: the scenario says how many of its goals are reached.

@@ -345,6 +345,33 @@ TEST_F(Sequencing, timeLimitCancelsTheGoalAndTheRowsEndAtTheLimit)
   EXPECT_EQ(sequencer_->samples().back().t, durationToSec(secToDurationNs(kTimeLimit)));
 }
 
+TEST_F(Sequencing, timeLimitCountsFromTheFirstTickEvenWhenItsStateArrivesLate)
+{
+  // The odometry of the whole limit arrives before the controller_state of the goal's first tick
+  // (another topic): the limit waits for that tick, and the rows end at its stamp + time_limit.
+  resetAndSend();
+  const int64_t first_tick_ns = clock_.now_ns + kPeriod;
+  const int steps = static_cast<int>(kTimeLimit * 1e9 / static_cast<double>(kPeriod));
+  for (int i = 0; i <= steps + 2; ++i)
+  {
+    clock_.now_ns += kPeriod;
+    publishOdom(0.001 * (i + 1), 0.0, clock_.now_ns);
+    recorder_.addCommand(clock_.now_ns, { 1.0, 2.0 });
+    recorder_.addJoints(clock_.now_ns, { 3.0, 4.0 });
+    poll();
+  }
+  EXPECT_EQ(count(Kind::kCancelGoal), 0u) << "no limit before the first tick is known";
+  publishState(ControllerStatus::kActive, 1.0, first_tick_ns);
+  poll();
+  ASSERT_EQ(count(Kind::kCancelGoal), 1u);
+  publishState(ControllerStatus::kActive, 1.0, clock_.now_ns);  // the states up to the last odometry
+  pollFor(2 * kPoll, outcome(false, false, "PREEMPTED"));
+  ASSERT_TRUE(sequencer_->done());
+  EXPECT_TRUE(logged(LogLevel::kWarn, "(time limit of 0.5 s (sim) exceeded)"));
+  ASSERT_FALSE(sequencer_->samples().empty());
+  EXPECT_EQ(sequencer_->samples().back().t, durationToSec(secToDurationNs(kTimeLimit)));
+}
+
 TEST_F(Sequencing, timeLimitIsJudgedOnTheDataNotOnTheClockAndTheWallGuardEndsIt)
 {
   resetAndSend();
