@@ -152,9 +152,6 @@ if(CATKIN_ENABLE_TESTING)
     test/test_posture_controller_node.cpp
   )
   target_link_libraries(test_posture_controller_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-  target_compile_definitions(test_posture_controller_node PRIVATE
-    POSTURE_CONTROLLER_EXECUTABLE="$<TARGET_FILE:posture_controller_node>"
-  )
   add_dependencies(test_posture_controller_node posture_controller_node ${catkin_EXPORTED_TARGETS})
 
   # The node in lockstep against a fake lockstep simulator whose clock jumps back by 100 s.

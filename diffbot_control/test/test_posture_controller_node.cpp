@@ -1,5 +1,5 @@
-// posture_controller_node against a fake world: this test publishes /clock and odometry of a
-// kinematic robot that follows wheel_cmd (eq 1, 4), so each check controls time exactly.
+// posture_controller_node against the kit's fake world: this test publishes /clock and the odometry
+// of a kinematic robot that follows wheel_cmd (eq 1, 4), so each check controls time exactly.
 
 #include <actionlib/client/simple_action_client.h>
 #include <diffbot_msgs/ControllerState.h>
@@ -9,22 +9,14 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <gtest/gtest.h>
-#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
-#include <rosgraph_msgs/Clock.h>
 #include <rosgraph_msgs/Log.h>
-#include <tf2/LinearMath/Quaternion.h>
-#include <tf2/utils.h>
-#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
-#include <sys/wait.h>
-
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -34,19 +26,30 @@
 #include <vector>
 
 #include "diffbot_msgs/planar.h"
+#include "diffbot_testing/fake_world.h"
 #include "diffbot_testing/goals.h"
+#include "diffbot_testing/latest.h"
 #include "diffbot_testing/main.h"
+#include "diffbot_testing/node_run.h"
+#include "diffbot_testing/odometry.h"
 #include "diffbot_testing/wait.h"
+#include "diffbot_testing/watch.h"
 
 namespace
 {
 
 using diffbot_msgs::ControllerState;
+using diffbot_msgs::planar::Pose2D;
+using diffbot_msgs::planar::wrapAngle;
+using diffbot_testing::FakeWorld;
+using diffbot_testing::FakeWorldOptions;
+using diffbot_testing::makeActionGoal;
+using diffbot_testing::makeGoal;
+using diffbot_testing::waitFor;
+using diffbot_testing::yawOf;
 using GoToPoseClient = actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>;
 
-constexpr double kWorldStep = 0.01;          // sim time per step of the fake world, odom at 100 Hz [s]
-constexpr int kKinematicSubsteps = 10;       // Euler substeps of the kinematic robot per world step [-]
-constexpr double kWallPerStep = 0.002;       // wall time per world step: 5x faster than real time [s]
+constexpr int64_t kOffGridNs = 3000000;      // how far the lockstep check moves the clock off the grid [ns]
 constexpr double kStartupTimeout = 10.0;     // wall deadline for connections [s]
 constexpr double kWallCap = 60.0;            // wall cap of any single wait [s]
 constexpr double kReachDeadline = 20.0;      // sim deadline to reach a goal [s]
@@ -54,8 +57,8 @@ constexpr double kReactionTime = 0.2;        // sim time for the controller to r
 constexpr double kRefusalDeadline = 20.0;    // sim deadline for a refusal, including the 1 s wall tf2 wait [s]
 constexpr double kXyTolerance = 0.005;       // as in posture_controller_node.test [m]
 constexpr double kYawTolerance = 0.02;       // as in posture_controller_node.test [rad]
-constexpr double kWheelRadius = 0.033;       // [m]
-constexpr double kWheelSeparation = 0.16;    // [m]
+constexpr double kWheelRadius = 0.033;       // as in posture_controller_node.test [m]
+constexpr double kWheelSeparation = 0.16;    // as in posture_controller_node.test [m]
 constexpr double kExact = 1.0e-9;            // equality of values passed through [m, rad]
 constexpr double kVelocityTolerance = 1.0e-6;  // equality of computed velocities [m/s]
 constexpr int64_t kControlPeriodNs = 20000000;  // control_rate 50 Hz [ns]
@@ -63,123 +66,75 @@ constexpr int kLockstepSteps = 100;          // world steps of the lockstep chec
 constexpr double kLockstepWait = 1.0;        // wall wait for the command of one control tick [s]
 constexpr char kNodeName[] = "/bot/posture_controller";
 
-double yawOf(const geometry_msgs::Quaternion& q)
-{
-  return tf2::getYaw(q);
-}
-
-using diffbot_testing::makeActionGoal;
-using diffbot_testing::makeGoal;
-
-/// Spins until the condition holds or the wall deadline passes (no simulated time passes).
-bool waitFor(const std::function<bool()>& condition, double timeout)
-{
-  return diffbot_testing::waitFor(condition, timeout, kWallPerStep);
-}
-
 bool contains(const std::string& text, const std::string& word)
 {
   return text.find(word) != std::string::npos;
 }
 
-/// The fake world: clock, odometry of a kinematic robot, and what the controller sends back.
-class World
+/// The kit's world with the .test file's wheels; its steps (10 ms: odometry at 100 Hz, 2 ms of wall
+/// time each: 5x faster than real time) as the kit has them.
+FakeWorldOptions worldOptions()
+{
+  FakeWorldOptions options;
+  options.wheel_radius = kWheelRadius;
+  options.wheel_separation = kWheelSeparation;
+  return options;
+}
+
+/// The controller's surroundings: the kit's fake world (clock, odometry of a kinematic robot on
+/// wheel_cmd), the goal topic, the controller's state, log and reconfigure service.
+class Rig
 {
 public:
-  World()
+  Rig()
   {
-    clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
-    goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("goal", 10);
-    wheel_sub_ = nh_.subscribe("wheel_cmd", 100, &World::wheelCallback, this);
-    state_sub_ = nh_.subscribe("controller_state", 100, &World::stateCallback, this);
-    rosout_sub_ = nh_.subscribe("/rosout", 1000, &World::logCallback, this);
-    reconfigure_ = nh_.serviceClient<dynamic_reconfigure::Reconfigure>("posture_controller/set_parameters");
-  }
-
-  /// Advances the world by one step: kinematics with the held wheel command, /clock, odometry.
-  void step()
-  {
-    if (moving_)
-    {
-      const diffbot_msgs::planar::BodyVelocity body =
-          diffbot_msgs::planar::bodyFromWheelSpeeds({ wheel_.right, wheel_.left }, kWheelRadius, kWheelSeparation);
-      const double dt = kWorldStep / kKinematicSubsteps;
-      for (int i = 0; i < kKinematicSubsteps; ++i)
+    world.onWheels([this](const diffbot_msgs::WheelVelocities& msg) {
+      wheel = msg;
+      wheels_finite = wheels_finite && std::isfinite(msg.right) && std::isfinite(msg.left);
+    });
+    state.onMessage([this](const ControllerState& msg) {
+      state_stamps.push_back(msg.header.stamp);
+      if (record_first_active && msg.status == ControllerState::ACTIVE)
       {
-        x_ += body.v * std::cos(yaw_) * dt;
-        y_ += body.v * std::sin(yaw_) * dt;
-        yaw_ += body.omega * dt;
+        first_active_v = msg.v;
+        record_first_active = false;
       }
-    }
-    time_ += kWorldStep;
-    rosgraph_msgs::Clock clock;
-    clock.clock = ros::Time(time_);
-    clock_pub_.publish(clock);
-    if (publish_odom_)
-    {
-      nav_msgs::Odometry odom;
-      odom.header.stamp = clock.clock;
-      odom.header.frame_id = "odom";
-      odom.child_frame_id = "base_link";
-      odom.pose.pose.position.x = x_;
-      odom.pose.pose.position.y = y_;
-      odom.pose.pose.orientation.z = std::sin(yaw_ / 2.0);
-      odom.pose.pose.orientation.w = std::cos(yaw_ / 2.0);
-      odom_pub_.publish(odom);
-    }
-    ros::spinOnce();
-    ros::WallDuration(kWallPerStep).sleep();
-    ros::spinOnce();
+    });
   }
 
-  /// Steps until the condition holds or sim_timeout of simulated time has passed.
+  /// Steps the world until the condition holds or sim_timeout of simulated time has passed [s].
   bool runUntil(const std::function<bool()>& condition, double sim_timeout)
   {
-    const double end = time_ + sim_timeout;
-    const ros::WallTime wall_end = ros::WallTime::now() + ros::WallDuration(kWallCap);
-    while (ros::ok() && time_ < end && ros::WallTime::now() < wall_end)
-    {
-      step();
-      if (condition())
-      {
-        return true;
-      }
-    }
-    return false;
+    return world.runUntil(condition, sim_timeout, kWallCap);
   }
 
-  /// Steps for a span of simulated time.
-  void runFor(double sim_time)
+  /// Steps for a span of simulated time [s].
+  void runFor(double sim_time) { world.runFor(sim_time, kWallCap); }
+
+  /// The controller's latest state (a default one before the first).
+  ControllerState latest() const
   {
-    runUntil([] { return false; }, sim_time);
+    const ControllerState::ConstPtr msg = state.get();
+    return msg ? *msg : ControllerState();
   }
 
-  void placeRobot(double x, double y, double yaw)
+  bool stateIs(uint8_t status) const
   {
-    x_ = x;
-    y_ = y;
-    yaw_ = yaw;
+    const ControllerState::ConstPtr msg = state.get();
+    return msg && msg->status == status;
   }
-
-  bool stateIs(uint8_t status) const { return have_state_ && state_.status == status; }
 
   bool stateGoalIs(double x, double y) const
   {
-    return have_state_ && std::abs(state_.goal.pose.position.x - x) < kExact &&
-           std::abs(state_.goal.pose.position.y - y) < kExact;
+    const ControllerState::ConstPtr msg = state.get();
+    return msg && std::abs(msg->goal.pose.position.x - x) < kExact && std::abs(msg->goal.pose.position.y - y) < kExact;
   }
 
   /// Number of log lines of the controller at a level whose text contains a word.
-  size_t logsContaining(uint8_t level, const std::string& word) const
-  {
-    size_t n = 0;
-    for (const rosgraph_msgs::Log& log : logs_)
-    {
-      n += (log.level == level && contains(log.msg, word)) ? 1 : 0;
-    }
-    return n;
-  }
+  size_t logsContaining(uint8_t level, const std::string& word) const { return log.countAt(level, { word }); }
+
+  /// Number of wheel_cmd messages received.
+  size_t wheelCount() const { return world.commandStamps().size(); }
 
   /// Sets one double of the controller's dynamic_reconfigure; returns the value the server reports back.
   double reconfigure(const std::string& name, double value)
@@ -189,7 +144,7 @@ public:
     param.name = name;
     param.value = value;
     srv.request.config.doubles.push_back(param);
-    EXPECT_TRUE(reconfigure_.call(srv)) << "set_parameters " << name;
+    EXPECT_TRUE(reconfigure_client.call(srv)) << "set_parameters " << name;
     for (const auto& d : srv.response.config.doubles)
     {
       if (d.name == name)
@@ -201,63 +156,19 @@ public:
     return std::numeric_limits<double>::quiet_NaN();
   }
 
-  ros::NodeHandle nh_;
-  ros::Publisher clock_pub_;
-  ros::Publisher odom_pub_;
-  ros::Publisher goal_pub_;
-  ros::Subscriber wheel_sub_;
-  ros::Subscriber state_sub_;
-  ros::Subscriber rosout_sub_;
-  ros::ServiceClient reconfigure_;
+  ros::NodeHandle nh;
+  FakeWorld world{ nh, worldOptions() };
+  diffbot_testing::Latest<ControllerState> state{ nh, "controller_state" };
+  diffbot_testing::LogWatch log{ nh, kNodeName };
+  ros::Publisher goal_pub = nh.advertise<geometry_msgs::PoseStamped>("goal", 10);
+  ros::ServiceClient reconfigure_client =
+      nh.serviceClient<dynamic_reconfigure::Reconfigure>("posture_controller/set_parameters");
 
-  double time_ = 1.0;  // [s, sim]
-  double x_ = 0.0;
-  double y_ = 0.0;
-  double yaw_ = 0.0;
-  bool moving_ = true;
-  bool publish_odom_ = true;
-
-  diffbot_msgs::WheelVelocities wheel_;
-  size_t wheel_count_ = 0;
-  bool wheels_finite_ = true;
-  ControllerState state_;
-  bool have_state_ = false;
-  size_t state_count_ = 0;
-  bool record_first_active_ = false;
-  double first_active_v_ = 0.0;
-  std::vector<rosgraph_msgs::Log> logs_;
-  std::vector<ros::Time> state_stamps_;
-  std::vector<ros::Time> wheel_stamps_;
-
-private:
-  void wheelCallback(const diffbot_msgs::WheelVelocities::ConstPtr& msg)
-  {
-    wheel_ = *msg;
-    ++wheel_count_;
-    wheel_stamps_.push_back(msg->header.stamp);
-    wheels_finite_ = wheels_finite_ && std::isfinite(msg->right) && std::isfinite(msg->left);
-  }
-
-  void stateCallback(const ControllerState::ConstPtr& msg)
-  {
-    state_ = *msg;
-    have_state_ = true;
-    ++state_count_;
-    state_stamps_.push_back(msg->header.stamp);
-    if (record_first_active_ && msg->status == ControllerState::ACTIVE)
-    {
-      first_active_v_ = msg->v;
-      record_first_active_ = false;
-    }
-  }
-
-  void logCallback(const rosgraph_msgs::Log::ConstPtr& msg)
-  {
-    if (msg->name == kNodeName)
-    {
-      logs_.push_back(*msg);
-    }
-  }
+  diffbot_msgs::WheelVelocities wheel;  ///< the latest wheel_cmd
+  bool wheels_finite = true;            ///< every wheel_cmd so far was finite
+  std::vector<ros::Time> state_stamps;  ///< stamps of every controller_state
+  bool record_first_active = false;     ///< take the v of the next ACTIVE state
+  double first_active_v = 0.0;          ///< [m/s]
 };
 
 class PostureControllerNode : public ::testing::Test
@@ -265,13 +176,11 @@ class PostureControllerNode : public ::testing::Test
 protected:
   static void SetUpTestSuite()
   {
-    world_ = std::make_unique<World>();
+    rig_ = std::make_unique<Rig>();
     // Action clients wait for a valid (non-zero) sim time: publish the clock until this node sees it.
-    rosgraph_msgs::Clock clock;
-    clock.clock = ros::Time(world_->time_);
     waitFor(
         [&] {
-          world_->clock_pub_.publish(clock);
+          rig_->world.publishClock(rig_->world.timeNs());
           return !ros::Time::now().isZero();
         },
         kStartupTimeout);
@@ -283,77 +192,75 @@ protected:
   {
     other_client_.reset();
     main_client_.reset();
-    world_.reset();
+    rig_.reset();
   }
 
   void SetUp() override
   {
-    World& w = *world_;
+    const FakeWorld& world = rig_->world;
     ASSERT_TRUE(waitFor(
         [&] {
-          return w.clock_pub_.getNumSubscribers() > 0 && w.odom_pub_.getNumSubscribers() > 0 &&
-                 w.goal_pub_.getNumSubscribers() > 0 && w.wheel_sub_.getNumPublishers() > 0 &&
-                 w.state_sub_.getNumPublishers() > 0;
+          return world.clockPublisher().getNumSubscribers() > 0 && world.odomPublisher().getNumSubscribers() > 0 &&
+                 rig_->goal_pub.getNumSubscribers() > 0 && world.commandSubscriber().getNumPublishers() > 0 &&
+                 rig_->state.publishers() > 0;
         },
         kStartupTimeout))
-        << "the controller did not connect: subscribers of /clock " << w.clock_pub_.getNumSubscribers() << ", odom "
-        << w.odom_pub_.getNumSubscribers() << ", goal " << w.goal_pub_.getNumSubscribers()
-        << "; publishers of wheel_cmd " << w.wheel_sub_.getNumPublishers() << ", controller_state "
-        << w.state_sub_.getNumPublishers();
+        << "the controller did not connect: subscribers of /clock " << world.clockPublisher().getNumSubscribers()
+        << ", odom " << world.odomPublisher().getNumSubscribers() << ", goal " << rig_->goal_pub.getNumSubscribers()
+        << "; publishers of wheel_cmd " << world.commandSubscriber().getNumPublishers() << ", controller_state "
+        << rig_->state.publishers();
   }
 
-  /// Drives a goal on the topic from (x0, y0, yaw0) until REACHED; returns false on timeout.
+  /// Drives a goal on the topic until REACHED; returns false on timeout.
   bool reachByTopic(const geometry_msgs::PoseStamped& goal, double gx, double gy)
   {
-    World& w = *world_;
-    w.goal_pub_.publish(goal);
-    return w.runUntil([&] { return w.stateIs(ControllerState::REACHED) && w.stateGoalIs(gx, gy); },
-                      kReachDeadline);
+    Rig& w = *rig_;
+    w.goal_pub.publish(goal);
+    return w.runUntil([&] { return w.stateIs(ControllerState::REACHED) && w.stateGoalIs(gx, gy); }, kReachDeadline);
   }
 
   bool connectClients()
   {
-    return world_->runUntil([] { return main_client_->isServerConnected() && other_client_->isServerConnected(); },
-                            kReachDeadline);
+    return rig_->runUntil([] { return main_client_->isServerConnected() && other_client_->isServerConnected(); },
+                          kReachDeadline);
   }
 
-  static std::unique_ptr<World> world_;
+  static std::unique_ptr<Rig> rig_;
   static std::unique_ptr<GoToPoseClient> main_client_;
   static std::unique_ptr<GoToPoseClient> other_client_;
 };
 
-std::unique_ptr<World> PostureControllerNode::world_;
+std::unique_ptr<Rig> PostureControllerNode::rig_;
 std::unique_ptr<GoToPoseClient> PostureControllerNode::main_client_;
 std::unique_ptr<GoToPoseClient> PostureControllerNode::other_client_;
 
 TEST_F(PostureControllerNode, TopicGoalReachesPaperPointAReversingFirst)
 {
-  World& w = *world_;
-  w.placeRobot(0.0, 0.0, 0.0);
+  Rig& w = *rig_;
+  w.world.place(Pose2D{});
   w.runFor(kReactionTime);
-  w.record_first_active_ = true;
+  w.record_first_active = true;
   ASSERT_TRUE(reachByTopic(makeGoal(-0.1, 0.1, 0.0), -0.1, 0.1));
-  EXPECT_LT(w.first_active_v_, 0.0) << "the robot should back up first towards A";
-  EXPECT_LT(std::hypot(w.x_ + 0.1, w.y_ - 0.1), kXyTolerance);
-  EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(w.yaw_)), kYawTolerance);
-  EXPECT_LT(w.state_.rho, kXyTolerance);
+  EXPECT_LT(w.first_active_v, 0.0) << "the robot should back up first towards A";
+  const Pose2D reached = w.world.pose();
+  EXPECT_LT(std::hypot(reached.x + 0.1, reached.y - 0.1), kXyTolerance);
+  EXPECT_LT(std::abs(wrapAngle(reached.yaw)), kYawTolerance);
+  EXPECT_LT(w.latest().rho, kXyTolerance);
   // Held: zero commands, the robot stays, REACHED goes on.
-  const double x = w.x_;
-  const double y = w.y_;
   w.runFor(kReactionTime);
-  EXPECT_EQ(w.wheel_.right, 0.0);
-  EXPECT_EQ(w.wheel_.left, 0.0);
-  EXPECT_EQ(w.x_, x);
-  EXPECT_EQ(w.y_, y);
+  EXPECT_EQ(w.wheel.right, 0.0);
+  EXPECT_EQ(w.wheel.left, 0.0);
+  EXPECT_EQ(w.world.pose().x, reached.x);
+  EXPECT_EQ(w.world.pose().y, reached.y);
   EXPECT_TRUE(w.stateIs(ControllerState::REACHED));
-  EXPECT_TRUE(w.wheels_finite_);
+  EXPECT_TRUE(w.wheels_finite);
 }
 
 TEST_F(PostureControllerNode, ActionGoalSucceedsWithResultAndFeedback)
 {
-  World& w = *world_;
+  Rig& w = *rig_;
   ASSERT_TRUE(connectClients());
-  w.placeRobot(0.0, 0.0, 0.0);
+  w.world.place(Pose2D{});
   const size_t reached_logs = w.logsContaining(rosgraph_msgs::Log::INFO, "reached after");
   size_t feedback_count = 0;
   main_client_->sendGoal(makeActionGoal(makeGoal(0.1, 0.1, 0.5)), GoToPoseClient::SimpleDoneCallback(),
@@ -372,8 +279,9 @@ TEST_F(PostureControllerNode, ActionGoalSucceedsWithResultAndFeedback)
   EXPECT_LT(result->elapsed, kReachDeadline);
   EXPECT_TRUE(result->message.empty()) << result->message;
   EXPECT_GT(feedback_count, 0u);
-  EXPECT_LT(std::hypot(w.x_ - 0.1, w.y_ - 0.1), kXyTolerance);
-  EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(0.5 - w.yaw_)), kYawTolerance);
+  const Pose2D pose = w.world.pose();
+  EXPECT_LT(std::hypot(pose.x - 0.1, pose.y - 0.1), kXyTolerance);
+  EXPECT_LT(std::abs(wrapAngle(0.5 - pose.yaw)), kYawTolerance);
   // One log line per reached goal.
   EXPECT_TRUE(w.runUntil(
       [&] { return w.logsContaining(rosgraph_msgs::Log::INFO, "reached after") >= reached_logs + 1; }, kReactionTime));
@@ -383,9 +291,9 @@ TEST_F(PostureControllerNode, ActionGoalSucceedsWithResultAndFeedback)
 
 TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
 {
-  World& w = *world_;
+  Rig& w = *rig_;
   ASSERT_TRUE(connectClients());
-  w.placeRobot(0.0, 0.0, 0.0);
+  w.world.place(Pose2D{});
   const double gx = 1.0;
   const double gy = 0.5;
   main_client_->sendGoal(makeActionGoal(makeGoal(gx, gy, 1.0)));
@@ -411,7 +319,7 @@ TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
   size_t topic_refusals = 0;
   for (const auto& bad : { bad_x, tilted, bad_y })
   {
-    w.goal_pub_.publish(bad);
+    w.goal_pub.publish(bad);
     ++topic_refusals;
     EXPECT_TRUE(w.runUntil(
         [&] { return w.logsContaining(rosgraph_msgs::Log::WARN, "refused") >= warnings_before + topic_refusals; },
@@ -460,62 +368,64 @@ TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
 
   ASSERT_TRUE(w.runUntil([&] { return main_client_->getState().isDone(); }, kReachDeadline));
   EXPECT_EQ(main_client_->getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
-  EXPECT_LT(std::hypot(w.x_ - gx, w.y_ - gy), kXyTolerance);
-  EXPECT_TRUE(w.wheels_finite_);
+  const Pose2D pose = w.world.pose();
+  EXPECT_LT(std::hypot(pose.x - gx, pose.y - gy), kXyTolerance);
+  EXPECT_TRUE(w.wheels_finite);
 }
 
 TEST_F(PostureControllerNode, NearlyUnitQuaternionIsNormalisedWithAWarning)
 {
-  World& w = *world_;
-  w.placeRobot(0.0, 0.0, 0.0);
+  Rig& w = *rig_;
+  w.world.place(Pose2D{});
   geometry_msgs::PoseStamped goal = makeGoal(0.05, 0.02, 0.3);
   goal.pose.orientation.z *= 1.005;
   goal.pose.orientation.w *= 1.005;
   ASSERT_TRUE(reachByTopic(goal, 0.05, 0.02));
-  EXPECT_NEAR(yawOf(w.state_.goal.pose.orientation), 0.3, kExact);
+  EXPECT_NEAR(yawOf(w.latest().goal.pose.orientation), 0.3, kExact);
   EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::WARN, "normalised") == 1; },
                          kReactionTime));
 }
 
 TEST_F(PostureControllerNode, GoalsInAnotherFrameAreBroughtIntoOdom)
 {
-  World& w = *world_;
+  Rig& w = *rig_;
   ASSERT_TRUE(connectClients());
   tf2_ros::StaticTransformBroadcaster broadcaster;
   geometry_msgs::TransformStamped t;
-  t.header.stamp = ros::Time(w.time_);
+  t.header.stamp = w.world.time();
   t.header.frame_id = "odom";
   t.child_frame_id = "target";
   t.transform.translation.x = 0.1;
   t.transform.translation.y = -0.05;
-  t.transform.rotation.z = std::sin(M_PI / 4.0);
-  t.transform.rotation.w = std::cos(M_PI / 4.0);
+  t.transform.rotation = diffbot_testing::yawQuaternion(M_PI / 2.0);
   broadcaster.sendTransform(t);
 
   // (0.1, 0) in "target" is (0.1, 0.05) in odom, yaw pi/2.
-  w.placeRobot(0.0, 0.0, 0.0);
+  w.world.place(Pose2D{});
   ASSERT_TRUE(reachByTopic(makeGoal(0.1, 0.0, 0.0, "target"), 0.1, 0.05));
-  EXPECT_NEAR(yawOf(w.state_.goal.pose.orientation), M_PI / 2.0, 1e-6);
-  EXPECT_LT(std::hypot(w.x_ - 0.1, w.y_ - 0.05), kXyTolerance);
-  EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(M_PI / 2.0 - w.yaw_)), kYawTolerance);
+  EXPECT_NEAR(yawOf(w.latest().goal.pose.orientation), M_PI / 2.0, 1e-6);
+  const Pose2D in_target = w.world.pose();
+  EXPECT_LT(std::hypot(in_target.x - 0.1, in_target.y - 0.05), kXyTolerance);
+  EXPECT_LT(std::abs(wrapAngle(M_PI / 2.0 - in_target.yaw)), kYawTolerance);
 
   // Through the action, with a leading slash: (0, 0.1) yaw -pi/2 in "target" is (0, -0.05), yaw 0.
   main_client_->sendGoal(makeActionGoal(makeGoal(0.0, 0.1, -M_PI / 2.0, "/target")));
   ASSERT_TRUE(w.runUntil([&] { return main_client_->getState().isDone(); }, kReachDeadline));
   EXPECT_EQ(main_client_->getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
-  EXPECT_LT(std::hypot(w.x_ - 0.0, w.y_ + 0.05), kXyTolerance);
-  EXPECT_LT(std::abs(diffbot_msgs::planar::wrapAngle(w.yaw_)), kYawTolerance);
+  const Pose2D by_action = w.world.pose();
+  EXPECT_LT(std::hypot(by_action.x - 0.0, by_action.y + 0.05), kXyTolerance);
+  EXPECT_LT(std::abs(wrapAngle(by_action.yaw)), kYawTolerance);
 }
 
 TEST_F(PostureControllerNode, NewGoalPreemptsTheRunningOne)
 {
-  World& w = *world_;
+  Rig& w = *rig_;
   ASSERT_TRUE(connectClients());
-  w.placeRobot(0.0, 0.0, 0.0);
+  w.world.place(Pose2D{});
   main_client_->sendGoal(makeActionGoal(makeGoal(1.0, 0.0, 0.0)));
   ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE) && w.stateGoalIs(1.0, 0.0); },
                          kReactionTime));
-  w.goal_pub_.publish(makeGoal(0.0, 0.05, 0.0));
+  w.goal_pub.publish(makeGoal(0.0, 0.05, 0.0));
   ASSERT_TRUE(w.runUntil([&] { return main_client_->getState().isDone(); }, kReactionTime));
   EXPECT_EQ(main_client_->getState(), actionlib::SimpleClientGoalState::PREEMPTED);
   EXPECT_TRUE(contains(main_client_->getState().getText(), "preempted")) << main_client_->getState().getText();
@@ -527,59 +437,72 @@ TEST_F(PostureControllerNode, NewGoalPreemptsTheRunningOne)
 
 TEST_F(PostureControllerNode, CancelStopsTheRobot)
 {
-  World& w = *world_;
+  Rig& w = *rig_;
   ASSERT_TRUE(connectClients());
-  w.placeRobot(0.0, 0.0, 0.0);
+  w.world.place(Pose2D{});
   main_client_->sendGoal(makeActionGoal(makeGoal(1.0, 0.3, 0.0)));
   ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE) && w.stateGoalIs(1.0, 0.3); },
                          kReactionTime));
   w.runFor(kReactionTime);
-  EXPECT_NE(w.wheel_.right, 0.0);
+  EXPECT_NE(w.wheel.right, 0.0);
   main_client_->cancelGoal();
   ASSERT_TRUE(w.runUntil([&] { return main_client_->getState().isDone(); }, kReactionTime));
   EXPECT_EQ(main_client_->getState(), actionlib::SimpleClientGoalState::PREEMPTED);
   ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::IDLE); }, kReactionTime));
   w.runFor(kReactionTime);
-  EXPECT_EQ(w.wheel_.right, 0.0);
-  EXPECT_EQ(w.wheel_.left, 0.0);
-  const double x = w.x_;
-  const size_t after_cancel = w.wheel_count_;
+  EXPECT_EQ(w.wheel.right, 0.0);
+  EXPECT_EQ(w.wheel.left, 0.0);
+  const double x = w.world.pose().x;
+  const size_t after_cancel = w.wheelCount();
   w.runFor(kReactionTime);
-  EXPECT_EQ(w.x_, x);
-  EXPECT_EQ(w.wheel_count_, after_cancel) << "commands after the one zero that ended the goal";
+  EXPECT_EQ(w.world.pose().x, x);
+  EXPECT_EQ(w.wheelCount(), after_cancel) << "commands after the one zero that ended the goal";
 }
 
 TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds)
 {
   // A lockstep simulator stops at every multiple of the control period until a wheel_cmd stamped
   // with that time arrives. Here the world does the same, from a clock moved off the grid first.
-  World& w = *world_;
+  Rig& w = *rig_;
   // Commands flow while a goal is driven: a far goal, the robot frozen, so it stays ACTIVE.
-  w.moving_ = false;
-  w.placeRobot(0.0, 0.0, 0.0);
-  w.goal_pub_.publish(makeGoal(5.0, 0.0, 0.0));
+  w.world.setHeld(true);
+  w.world.place(Pose2D{});
+  w.goal_pub.publish(makeGoal(5.0, 0.0, 0.0));
   ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE) && w.stateGoalIs(5.0, 0.0); },
                          kReactionTime));
-  w.time_ += 0.003;
+  w.world.setTimeNs(w.world.timeNs() + kOffGridNs);
   w.runFor(kReactionTime);
-  w.time_ = std::ceil(w.time_ / kWorldStep) * kWorldStep;  // back on the 10 ms grid of the clock
+  const int64_t off_grid_ns = w.world.timeNs();  // back on the 10 ms grid of the clock
+  const int64_t step_ns = w.world.options().step_ns;
+  w.world.setTimeNs((off_grid_ns + step_ns - 1) / step_ns * step_ns);
   w.runFor(kReactionTime);
-  w.state_stamps_.clear();
-  w.wheel_stamps_.clear();
+  w.state_stamps.clear();
+  const size_t first_command = w.wheelCount();
   size_t missed = 0;
   for (int i = 0; i < kLockstepSteps; ++i)
   {
-    w.step();
-    const ros::Time tick(w.time_);
-    if (static_cast<int64_t>(tick.toNSec()) % kControlPeriodNs == 0)
+    w.world.stepPaced();
+    const int64_t tick_ns = w.world.timeNs();
+    if (tick_ns % kControlPeriodNs == 0)
     {
-      missed += waitFor([&] { return !w.wheel_stamps_.empty() && w.wheel_stamps_.back() >= tick; },
-                         kLockstepWait) ? 0 : 1;
+      const ros::Time tick = diffbot_testing::timeFromNs(tick_ns);
+      missed += waitFor(
+                    [&] {
+                      const std::vector<ros::Time> stamps = w.world.commandStamps();
+                      return stamps.size() > first_command && stamps.back() >= tick;
+                    },
+                    kLockstepWait) ?
+                    0 :
+                    1;
     }
   }
   EXPECT_EQ(missed, 0u);
-  ASSERT_GT(w.wheel_stamps_.size(), 10u);
-  for (const auto* stamps : { &w.state_stamps_, &w.wheel_stamps_ })
+  const std::vector<ros::Time> all_commands = w.world.commandStamps();
+  const std::vector<ros::Time> wheel_stamps(all_commands.begin() + static_cast<std::ptrdiff_t>(first_command),
+                                            all_commands.end());
+  ASSERT_GT(wheel_stamps.size(), 10u);
+  const std::vector<const std::vector<ros::Time>*> series = { &w.state_stamps, &wheel_stamps };
+  for (const std::vector<ros::Time>* stamps : series)
   {
     for (size_t i = 0; i < stamps->size(); ++i)
     {
@@ -590,34 +513,34 @@ TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds
       }
     }
   }
-  w.moving_ = true;
+  w.world.setHeld(false);
 }
 
 TEST_F(PostureControllerNode, GainsAndTolerancesAreReconfigurableAndInvalidValuesRefused)
 {
-  World& w = *world_;
-  ASSERT_TRUE(waitFor([&] { return w.reconfigure_.exists(); }, kStartupTimeout));
-  w.moving_ = false;  // a frozen robot: the commands depend on the gains only
-  w.placeRobot(0.0, 0.0, 0.0);
-  w.goal_pub_.publish(makeGoal(0.05, 0.0, 0.0));  // rho 0.05 straight ahead: v = K1 rho, omega = 0
+  Rig& w = *rig_;
+  ASSERT_TRUE(waitFor([&] { return w.reconfigure_client.exists(); }, kStartupTimeout));
+  w.world.setHeld(true);  // a frozen robot: the commands depend on the gains only
+  w.world.place(Pose2D{});
+  w.goal_pub.publish(makeGoal(0.05, 0.0, 0.0));  // rho 0.05 straight ahead: v = K1 rho, omega = 0
   ASSERT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::ACTIVE) && w.stateGoalIs(0.05, 0.0); },
                          kReactionTime));
-  EXPECT_NEAR(w.state_.v, 0.05, kVelocityTolerance);
+  EXPECT_NEAR(w.latest().v, 0.05, kVelocityTolerance);
 
   EXPECT_EQ(w.reconfigure("K1", 2.0), 2.0);
-  EXPECT_TRUE(w.runUntil([&] { return std::abs(w.state_.v - 0.10) < kVelocityTolerance; }, kReactionTime));
+  EXPECT_TRUE(w.runUntil([&] { return std::abs(w.latest().v - 0.10) < kVelocityTolerance; }, kReactionTime));
   EXPECT_EQ(w.reconfigure("K1", 0.0), 2.0);  // refused: the previous value stays
   EXPECT_EQ(w.reconfigure("K1", -3.0), 2.0);
   EXPECT_EQ(w.reconfigure("K2", std::numeric_limits<double>::quiet_NaN()), 3.0);
   w.runFor(kReactionTime);
-  EXPECT_NEAR(w.state_.v, 0.10, kVelocityTolerance);
+  EXPECT_NEAR(w.latest().v, 0.10, kVelocityTolerance);
   // 0 and -3 (clamped to the lower bound 0 by dynamic_reconfigure) each give one error.
   EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::ERROR, "'K1' = 0") == 2; },
                          kReactionTime));
   EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::ERROR, "'K2' = nan") == 1; },
                          kReactionTime));
   EXPECT_EQ(w.reconfigure("max_wheel_speed", 1.0), 1.0);  // v = 0.1 needs 3 rad/s: scaled to 1
-  EXPECT_TRUE(w.runUntil([&] { return std::abs(w.wheel_.right - 1.0) < kVelocityTolerance; }, kReactionTime));
+  EXPECT_TRUE(w.runUntil([&] { return std::abs(w.wheel.right - 1.0) < kVelocityTolerance; }, kReactionTime));
   EXPECT_EQ(w.reconfigure("max_wheel_speed", 6.0), 6.0);
   EXPECT_EQ(w.reconfigure("K1", 1.0), 1.0);
 
@@ -625,7 +548,7 @@ TEST_F(PostureControllerNode, GainsAndTolerancesAreReconfigurableAndInvalidValue
   EXPECT_EQ(w.reconfigure("xy_tolerance", 0.1), 0.1);
   EXPECT_TRUE(w.runUntil([&] { return w.stateIs(ControllerState::REACHED); }, kReactionTime));
   EXPECT_EQ(w.reconfigure("xy_tolerance", kXyTolerance), kXyTolerance);
-  w.moving_ = true;
+  w.world.setHeld(false);
 }
 
 /// Runs the node in a namespace holding the test's parameters with one key changed or removed.
@@ -682,27 +605,21 @@ TEST_F(PostureControllerNode, BadParametersExitNonZeroWithOneLineNamingTheKey)
     {
       ros::param::set(ns + "/bad_params_" + std::to_string(i) + "/output", c.output);
     }
-    const std::string command = std::string(POSTURE_CONTROLLER_EXECUTABLE) + " __ns:=" + ns +
-                                " __name:=bad_params_" + std::to_string(i) + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::array<char, 512> buffer{};
+    const diffbot_testing::NodeOutcome outcome =
+        diffbot_testing::runNode("diffbot_control", "posture_controller_node", ns, "bad_params_" + std::to_string(i));
     std::vector<std::string> lines;
-    while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr)
+    std::istringstream output(outcome.output);
+    for (std::string line; std::getline(output, line);)
     {
-      std::string line(buffer.data());
-      if (!line.empty() && line.back() == '\n')
-      {
-        line.pop_back();
-      }
       if (!line.empty())
       {
         lines.push_back(line);
       }
     }
-    const int status = pclose(pipe);
-    ASSERT_TRUE(WIFEXITED(status)) << c.key;
-    EXPECT_NE(WEXITSTATUS(status), 0) << c.key;
+    ASSERT_GE(outcome.exit_code, 0) << c.key << ": did not exit normally";
+    EXPECT_NE(outcome.exit_code, 0) << c.key;
+    // timeout(1) reports 124 when it had to stop the node, 128 + n for a signal.
+    EXPECT_LT(outcome.exit_code, diffbot_testing::kTimeoutExitCode) << c.key << ": stopped, not exited";
     ASSERT_EQ(lines.size(), 1u) << c.key << ": " << (lines.empty() ? "" : lines.front());
     EXPECT_TRUE(contains(lines.front(), c.expected)) << lines.front();
     EXPECT_TRUE(contains(lines.front(), "FATAL")) << lines.front();

@@ -151,6 +151,16 @@ public:
     }
   }
 
+  /// \brief One step of runUntil(): step(), spin the global queue, the wall pause options.wall_per_step,
+  ///        spin again.
+  void stepPaced()
+  {
+    step();
+    ros::spinOnce();
+    ros::WallDuration(options_.wall_per_step).sleep();
+    ros::spinOnce();
+  }
+
   /**
    * \brief Steps the world until the condition holds: after each step the global queue is spun, the
    *        wall pause options.wall_per_step passes, and it is spun again before the condition is
@@ -166,10 +176,7 @@ public:
     const ros::WallTime wall_end = ros::WallTime::now() + ros::WallDuration(wall_timeout);
     while (ros::ok() && static_cast<double>(timeNs()) / kNsPerSecond < end_s && ros::WallTime::now() < wall_end)
     {
-      step();
-      ros::spinOnce();
-      ros::WallDuration(options_.wall_per_step).sleep();
-      ros::spinOnce();
+      stepPaced();
       if (condition())
       {
         return true;

@@ -28,11 +28,13 @@ struct NodeOutcome
 /**
  * \brief Runs a node in a namespace (rosrun, bounded by timeout(1)) and waits for it to exit.
  * \param package, type the node \param ns its namespace
+ * \param name the node's name (__name:=); empty: its own default
  */
-inline NodeOutcome runNode(const std::string& package, const std::string& type, const std::string& ns)
+inline NodeOutcome runNode(const std::string& package, const std::string& type, const std::string& ns,
+                           const std::string& name = "")
 {
   const std::string command = "timeout " + std::to_string(kNodeExitTimeout) + " rosrun " + package + " " + type +
-                              " __ns:=" + ns + " 2>&1";
+                              " __ns:=" + ns + (name.empty() ? "" : " __name:=" + name) + " 2>&1";
   NodeOutcome outcome;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr)
