@@ -1,11 +1,16 @@
 #pragma once
 
-// Command-line parsing shared by identify and validate: the bag, --config and the topic options.
+// Command-line parsing shared by identify and validate: the bag, --config and the topic options,
+// each tool's own options, the usage error, and the robot file and bag both tools start from.
 
 #include <cstdlib>
+#include <functional>
+#include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "robot_file.h"
 #include "run_bag.h"
 
 namespace diffbot_sim
@@ -101,6 +106,104 @@ constexpr const char* kCommonOptionsHelp =
     "  --joint-states-topic T  wheel speeds and effort (sensor_msgs/JointState), default /joint_states\n"
     "  --odom-topic T          body velocities (nav_msgs/Odometry, twist in the base frame), default /odom\n"
     "  --left-wheel-joint N, --right-wheel-joint N   joint names, default left_wheel_joint, right_wheel_joint\n";
+
+/// Exit status of a tool when the robot file, the bag or an output is bad [-].
+constexpr int kExitBadInput = 1;
+/// Exit status of a tool when its command line is bad [-].
+constexpr int kExitUsage = 2;
+
+/// \brief Prints "<tool>: <message>" on stderr. \return code
+inline int fail(const std::string& tool, int code, const std::string& message)
+{
+  std::cerr << tool << ": " << message << std::endl;
+  return code;
+}
+
+/// \brief One option of a tool besides the common ones.
+struct ToolOption
+{
+  std::string name;  ///< e.g. "--output"
+  bool takes_value;  ///< followed by a value
+  /// Takes the value ("" for a flag); sets error when the value is bad.
+  std::function<void(const std::string& value, std::string& error)> take;
+};
+
+/// \brief What both tools start from.
+struct ToolInput
+{
+  CommonArgs args;   ///< the bag, --config and the topics
+  RobotFile config;  ///< the robot file of --config
+  BagRun run;        ///< the bag, read with the robot file's r and L
+};
+
+/**
+ * \brief Parses a tool's command line (-h/--help, the common options and the bag, the tool's own
+ *        options), then loads the robot file of --config and reads the bag with its r and L.
+ * \param tool the tool's name, the prefix of its messages
+ * \param usage the tool's usage text (--help adds kCommonOptionsHelp)
+ * \param options the tool's own options
+ * \param check the tool's check of the whole command line once a bag and --config are there:
+ *        an error, or empty (may be empty itself)
+ * \param[out] input the arguments, the robot file and the run
+ * \return the exit status to end with at once (0 after --help, kExitUsage with the usage on a bad
+ *         command line, kExitBadInput when the robot file or the bag is bad), or none: go on
+ */
+inline std::optional<int> startTool(const std::string& tool, const char* usage, int argc, char** argv,
+                                    const std::vector<ToolOption>& options, const std::function<std::string()>& check,
+                                    ToolInput& input)
+{
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  std::string error;
+  for (size_t i = 0; i < args.size() && error.empty(); ++i)
+  {
+    const std::string& a = args[i];
+    if (a == "-h" || a == "--help")
+    {
+      std::cout << usage << kCommonOptionsHelp;
+      return 0;
+    }
+    if (takeCommonArg(args, i, input.args, error))
+    {
+      continue;
+    }
+    const ToolOption* option = nullptr;
+    for (const ToolOption& o : options)
+    {
+      option = (o.name == a && (!o.takes_value || i + 1 < args.size())) ? &o : option;
+    }
+    if (option == nullptr)
+    {
+      error = "unknown or incomplete option '" + a + "'";
+      continue;
+    }
+    option->take(option->takes_value ? args[++i] : std::string(), error);
+  }
+  if (error.empty() && (input.args.bag.empty() || input.args.config.empty()))
+  {
+    error = "a bag and --config are required";
+  }
+  if (error.empty() && check)
+  {
+    error = check();
+  }
+  if (!error.empty())
+  {
+    std::cerr << tool << ": " << error << "\n" << usage;
+    return kExitUsage;
+  }
+  error = loadRobotFile(input.args.config, input.config);
+  if (!error.empty())
+  {
+    return fail(tool, kExitBadInput, error);
+  }
+  input.run = readRunBag(input.args.bag, input.args.topics, input.config.params.wheel_radius,
+                         input.config.params.wheel_separation);
+  if (!input.run.error.empty())
+  {
+    return fail(tool, kExitBadInput, input.run.error);
+  }
+  return std::nullopt;
+}
 
 }  // namespace identification
 }  // namespace diffbot_sim

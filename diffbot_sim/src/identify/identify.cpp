@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
-#include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,8 +21,7 @@ namespace
 {
 using namespace diffbot_sim::identification;
 
-constexpr int kExitBadInput = 1;
-constexpr int kExitUsage = 2;
+constexpr const char* kTool = "identify";
 /// Significant digits of a standard error in the table [-].
 constexpr int kErrorDigits = 2;
 /// At most this many significant digits of a value [-].
@@ -77,85 +76,39 @@ void printTable(const std::vector<Estimate>& rows)
   }
 }
 
-int fail(int code, const std::string& message)
-{
-  std::cerr << "identify: " << message << std::endl;
-  return code;
-}
-
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  CommonArgs common;
   Options options;
   std::string output;
-  std::string error;
-  for (size_t i = 0; i < args.size() && error.empty(); ++i)
+  const std::vector<ToolOption> tool_options = {
+    { "--effort", false, [&](const std::string&, std::string&) { options.use_effort = true; } },
+    { "--mass", true,
+      [&](const std::string& value, std::string& error) { options.total_mass = positiveNumber("--mass", value, error); } },
+    { "--wheel-inertia", true,
+      [&](const std::string& value, std::string& error) {
+        options.wheel_inertia = positiveNumber("--wheel-inertia", value, error);
+      } },
+    { "--output", true, [&](const std::string& value, std::string&) { output = value; } },
+  };
+  const auto check = [&]() -> std::string {
+    return options.use_effort && options.total_mass > 0.0 ? "--effort and --mass fix the same scale: give one" : "";
+  };
+  ToolInput input;
+  if (const std::optional<int> status = startTool(kTool, kUsage, argc, argv, tool_options, check, input))
   {
-    const std::string& a = args[i];
-    if (a == "-h" || a == "--help")
-    {
-      std::cout << kUsage << kCommonOptionsHelp;
-      return 0;
-    }
-    if (takeCommonArg(args, i, common, error))
-    {
-      continue;
-    }
-    if (a == "--effort")
-    {
-      options.use_effort = true;
-    }
-    else if ((a == "--mass" || a == "--wheel-inertia" || a == "--output") && i + 1 < args.size())
-    {
-      const std::string& value = args[++i];
-      if (a == "--output")
-      {
-        output = value;
-      }
-      else
-      {
-        (a == "--mass" ? options.total_mass : options.wheel_inertia) = positiveNumber(a, value, error);
-      }
-    }
-    else
-    {
-      error = "unknown or incomplete option '" + a + "'";
-    }
+    return *status;
   }
-  if (error.empty() && (common.bag.empty() || common.config.empty()))
-  {
-    error = "a bag and --config are required";
-  }
-  if (error.empty() && options.use_effort && options.total_mass > 0.0)
-  {
-    error = "--effort and --mass fix the same scale: give one";
-  }
-  if (!error.empty())
-  {
-    std::cerr << "identify: " << error << "\n" << kUsage;
-    return kExitUsage;
-  }
-
-  RobotFile config;
-  error = loadRobotFile(common.config, config);
-  if (!error.empty())
-  {
-    return fail(kExitBadInput, error);
-  }
+  const CommonArgs& common = input.args;
+  const RobotFile& config = input.config;
+  const BagRun& run = input.run;
   const double r = config.params.wheel_radius;
   const double track = config.params.wheel_separation;
-  const BagRun run = readRunBag(common.bag, common.topics, r, track);
-  if (!run.error.empty())
-  {
-    return fail(kExitBadInput, run.error);
-  }
   const Result result = identify(run.data, r, track, options);
   if (!result.error.empty())
   {
-    return fail(kExitBadInput, common.bag + ": " + result.error);
+    return fail(kTool, kExitBadInput, common.bag + ": " + result.error);
   }
 
   std::printf("identify: %d samples over %.2f s from %s (references: %s; r = %g m, L = %g m from %s)\n",
@@ -180,7 +133,7 @@ int main(int argc, char** argv)
   const Split split = splitIntoKeys(result, config.params, options);
   if (!split.error.empty())
   {
-    return fail(kExitBadInput, split.error);
+    return fail(kTool, kExitBadInput, split.error);
   }
   std::vector<std::string> header = {
     "Robot file fitted by `rosrun diffbot_sim identify` to " + common.bag + " (" + std::to_string(result.samples) +
@@ -192,10 +145,10 @@ int main(int argc, char** argv)
   {
     header.push_back(e.name + " = " + (e.determined ? formatValue(e.value, e.std_error) + " +- " + formatError(e.std_error) + " " + e.unit : e.note));
   }
-  error = writeRobotFile(output, config, split.params, split.source, header);
+  const std::string error = writeRobotFile(output, config, split.params, split.source, header);
   if (!error.empty())
   {
-    return fail(kExitBadInput, error);
+    return fail(kTool, kExitBadInput, error);
   }
   std::printf("wrote %s\n", output.c_str());
   return 0;

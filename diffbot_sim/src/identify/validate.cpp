@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,8 +24,7 @@ namespace
 {
 using namespace diffbot_sim::identification;
 
-constexpr int kExitBadInput = 1;
-constexpr int kExitUsage = 2;
+constexpr const char* kTool = "validate";
 constexpr int kExitOverBound = 3;
 constexpr const char* kPython = "/usr/bin/python3";
 constexpr const char* kPlotScript = "plot_validation.py";
@@ -36,12 +35,6 @@ constexpr const char* kUsage =
     "  --csv FILE                measured and predicted t, v, omega, x, y, yaw per sample\n"
     "  --png FILE                plot of measured vs predicted v, omega and path (needs python3-matplotlib)\n"
     "  --max-position-error M    exit 3 when the predicted path leaves the measured one by more [m]\n";
-
-int fail(int code, const std::string& message)
-{
-  std::cerr << "validate: " << message << std::endl;
-  return code;
-}
 
 bool writeCsv(const std::string& path, const RunData& data, const Validation& v)
 {
@@ -98,65 +91,25 @@ int plot(const std::string& script, const std::string& csv, const std::string& p
 
 int main(int argc, char** argv)
 {
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  CommonArgs common;
   std::string csv;
   std::string png;
   double max_position_error = 0.0;
-  std::string error;
-  for (size_t i = 0; i < args.size() && error.empty(); ++i)
+  const std::vector<ToolOption> tool_options = {
+    { "--csv", true, [&](const std::string& value, std::string&) { csv = value; } },
+    { "--png", true, [&](const std::string& value, std::string&) { png = value; } },
+    { "--max-position-error", true,
+      [&](const std::string& value, std::string& error) {
+        max_position_error = positiveNumber("--max-position-error", value, error);
+      } },
+  };
+  ToolInput input;
+  if (const std::optional<int> status = startTool(kTool, kUsage, argc, argv, tool_options, {}, input))
   {
-    const std::string& a = args[i];
-    if (a == "-h" || a == "--help")
-    {
-      std::cout << kUsage << kCommonOptionsHelp;
-      return 0;
-    }
-    if (takeCommonArg(args, i, common, error))
-    {
-      continue;
-    }
-    if ((a == "--csv" || a == "--png" || a == "--max-position-error") && i + 1 < args.size())
-    {
-      const std::string& value = args[++i];
-      if (a == "--csv")
-      {
-        csv = value;
-      }
-      else if (a == "--png")
-      {
-        png = value;
-      }
-      else
-      {
-        max_position_error = positiveNumber(a, value, error);
-      }
-    }
-    else
-    {
-      error = "unknown or incomplete option '" + a + "'";
-    }
+    return *status;
   }
-  if (error.empty() && (common.bag.empty() || common.config.empty()))
-  {
-    error = "a bag and --config are required";
-  }
-  if (!error.empty())
-  {
-    std::cerr << "validate: " << error << "\n" << kUsage;
-    return kExitUsage;
-  }
-  RobotFile config;
-  error = loadRobotFile(common.config, config);
-  if (!error.empty())
-  {
-    return fail(kExitBadInput, error);
-  }
-  const BagRun run = readRunBag(common.bag, common.topics, config.params.wheel_radius, config.params.wheel_separation);
-  if (!run.error.empty())
-  {
-    return fail(kExitBadInput, run.error);
-  }
+  const CommonArgs& common = input.args;
+  const RobotFile& config = input.config;
+  const BagRun& run = input.run;
   const Validation v = validate(config.params, run.data);
   const double duration = run.data.samples.back().time - run.data.samples.front().time;
   std::printf("validate: %zu samples over %.2f s, path %.3f m, replayed through %s\n", run.data.samples.size(),
@@ -177,7 +130,7 @@ int main(int argc, char** argv)
   {
     if (!writeCsv(csv, run.data, v))
     {
-      return fail(kExitBadInput, "cannot write '" + csv + "'");
+      return fail(kTool, kExitBadInput, "cannot write '" + csv + "'");
     }
     std::printf("wrote %s\n", csv.c_str());
   }
@@ -186,18 +139,18 @@ int main(int argc, char** argv)
     const std::string script = plotScript();
     if (script.empty())
     {
-      return fail(kExitBadInput, std::string("cannot find ") + kPlotScript + " (source the workspace)");
+      return fail(kTool, kExitBadInput, std::string("cannot find ") + kPlotScript + " (source the workspace)");
     }
     const int status = plot(script, csv, png);
     if (status != 0)
     {
-      return fail(kExitBadInput, "the plot script failed (status " + std::to_string(status) + ")");
+      return fail(kTool, kExitBadInput, "the plot script failed (status " + std::to_string(status) + ")");
     }
     std::printf("wrote %s\n", png.c_str());
   }
   if (max_position_error > 0.0 && !(v.max_position_error <= max_position_error))
   {
-    return fail(kExitOverBound, "the predicted path leaves the measured one by " +
+    return fail(kTool, kExitOverBound, "the predicted path leaves the measured one by " +
                                     std::to_string(v.max_position_error) + " m, more than --max-position-error " +
                                     std::to_string(max_position_error) + " m");
   }
