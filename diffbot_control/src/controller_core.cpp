@@ -149,7 +149,7 @@ void ControllerCore::decideCommand(TickResult& result, const WheelCommand& comma
 
 TickResult ControllerCore::keep(TickResult result)
 {
-  last_result_ = result;
+  last_status_ = TickStatus{ result.status, result.message };
   return result;
 }
 

@@ -537,7 +537,7 @@ void PostureController::commandDiagnostics(diagnostic_updater::DiagnosticStatusW
 
 void PostureController::statusDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)
 {
-  const std::optional<TickResult>& last = core_.lastResult();
+  const std::optional<TickStatus>& last = core_.lastStatus();
   if (!core_.haveOdometry())
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no odometry on " + odom_sub_.getTopic());

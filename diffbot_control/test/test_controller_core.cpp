@@ -245,9 +245,11 @@ TEST_F(ControllerCoreTest, StaleOdometryCommandsOneZeroWarnsOnceAndControlRecove
   int stale_at = -1;
   int warnings = 0;
   int commands = 0;
+  std::string last_message;
   for (int k = 2; k < 2 + 3 * timeout_ticks; ++k)
   {
     const TickResult result = core_.tick(tickNs(k));
+    last_message = result.message;
     if (result.status != ControlStatus::kOdomTimeout)
     {
       EXPECT_EQ(result.status, ControlStatus::kActive);
@@ -266,7 +268,9 @@ TEST_F(ControllerCoreTest, StaleOdometryCommandsOneZeroWarnsOnceAndControlRecove
   EXPECT_EQ(stale_at, 1 + timeout_ticks + 1) << "stale once older than odom_timeout";
   EXPECT_EQ(warnings, 1);
   EXPECT_EQ(commands, 1) << "one zero, then quiet";
-  ASSERT_EQ(core_.lastResult()->status, ControlStatus::kOdomTimeout);
+  ASSERT_TRUE(core_.lastStatus());
+  EXPECT_EQ(core_.lastStatus()->status, ControlStatus::kOdomTimeout);
+  EXPECT_EQ(core_.lastStatus()->message, last_message) << "the latest tick's message";
 
   const int back = 2 + 3 * timeout_ticks;
   const TickResult resumed = robot_.step(tickNs(back));

@@ -126,6 +126,13 @@ struct TickResult
   std::vector<LogLine> log;    ///< lines to log
 };
 
+/// The status of a tick, as the diagnostics report it.
+struct TickStatus
+{
+  ControlStatus status = ControlStatus::kIdle;
+  std::string message;  ///< the status in words (TickResult::message)
+};
+
 /**
  * \brief The posture controller without ROS: the goal lifecycle, the status decision of each tick,
  *        the lockstep tick grid and jumps of time, over times in nanoseconds.
@@ -217,8 +224,8 @@ public:
   int64_t odometryReceivedNs() const { return odom_received_ns_; }
   /// \brief True while commands are due at every tick (lockstep, or driving a goal).
   bool commandsDue() const { return params_.lockstep || driving_; }
-  /// \brief The latest tick's result, if any (for the diagnostics).
-  const std::optional<TickResult>& lastResult() const { return last_result_; }
+  /// \brief The latest tick's status and message, if any (for the diagnostics).
+  const std::optional<TickStatus>& lastStatus() const { return last_status_; }
 
 private:
   struct ActiveGoal
@@ -233,7 +240,7 @@ private:
   GoalEnd endOf(const ActiveGoal& goal, GoalOutcome outcome, std::string text, int64_t now_ns) const;
   /// Fills the command fields of `result` and keeps driving_.
   void decideCommand(TickResult& result, const WheelCommand& command, bool driving);
-  /// Stores `result` as the latest and returns it.
+  /// Keeps the status and message of `result` as the latest and returns it.
   TickResult keep(TickResult result);
 
   ControllerParams params_;
@@ -251,7 +258,7 @@ private:
   bool driving_ = false;          ///< the latest command sent drove to a goal
 
   std::optional<ActiveGoal> active_;
-  std::optional<TickResult> last_result_;
+  std::optional<TickStatus> last_status_;
 };
 
 /**
