@@ -226,16 +226,10 @@ std::string parseEngineConfig(const std::vector<std::string>& documents, EngineC
   EngineConfig result;
   YamlKeys reader(keys);
   diffbot_sim::ModelParams& r = result.robot;
-  reader.readDouble("wheel_radius", r.wheel_radius);
-  reader.readDouble("wheel_separation", r.wheel_separation);
-  reader.readDouble("chassis_mass", r.chassis_mass);
-  reader.readDouble("wheel_mass", r.wheel_mass);
-  reader.readDouble("chassis_inertia", r.chassis_inertia);
-  reader.readDouble("wheel_inertia", r.wheel_inertia);
-  reader.readDouble("wheel_inertia_diameter", r.wheel_inertia_diameter);
-  reader.readDouble("com_offset", r.com_offset);
-  reader.readDouble("wheel_loop_gain", r.wheel_loop_gain);
-  reader.readDouble("max_traction_force", r.max_traction_force);
+  for (const auto& [key, member] : diffbot_sim::modelParamKeys())
+  {
+    reader.readDouble(key, r.*member);
+  }
 
   diffbot_sim::SimSettings& s = result.sim;
   reader.readDouble("physics_rate", s.physics_rate);
@@ -243,17 +237,7 @@ std::string parseEngineConfig(const std::vector<std::string>& documents, EngineC
   reader.readDouble("command_timeout", s.command_timeout);
 
   diffbot_control::ControllerParams& c = result.controller;
-  reader.readDouble("K1", c.gains.k1);
-  reader.readDouble("K2", c.gains.k2);
-  reader.readDouble("K3", c.gains.k3);
-  reader.readDouble("control_rate", c.control_rate);
-  reader.readDouble("xy_tolerance", c.xy_tolerance);
-  reader.readDouble("yaw_tolerance", c.yaw_tolerance);
-  reader.readDouble("stopping_time", c.stopping_time);
-  reader.readDouble("max_wheel_speed", c.limits.max_wheel_speed);
-  reader.readDouble("max_linear_velocity", c.limits.max_linear_velocity, diffbot_control::kNoLimit);
-  reader.readDouble("max_angular_velocity", c.limits.max_angular_velocity, diffbot_control::kNoLimit);
-  reader.readDouble("odom_timeout", c.odom_timeout);
+  diffbot_control::readControllerKeys(reader, c);
   c.wheel_radius = r.wheel_radius;
   c.wheel_separation = r.wheel_separation;
   if (reader.ok())

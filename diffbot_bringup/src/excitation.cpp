@@ -34,21 +34,6 @@ constexpr double kTimeEpsilon = 1.0e-9;
 /// Below this |omega| an arc is integrated as a straight line [rad/s].
 constexpr double kStraightOmega = 1.0e-12;
 
-/// The physical keys of a robot file and the fields they fill.
-using diffbot_sim::ModelParams;
-const std::pair<const char*, double ModelParams::*> kPhysicalKeys[] = {
-  { "wheel_radius", &ModelParams::wheel_radius },
-  { "wheel_separation", &ModelParams::wheel_separation },
-  { "chassis_mass", &ModelParams::chassis_mass },
-  { "wheel_mass", &ModelParams::wheel_mass },
-  { "chassis_inertia", &ModelParams::chassis_inertia },
-  { "wheel_inertia", &ModelParams::wheel_inertia },
-  { "wheel_inertia_diameter", &ModelParams::wheel_inertia_diameter },
-  { "com_offset", &ModelParams::com_offset },
-  { "wheel_loop_gain", &ModelParams::wheel_loop_gain },
-  { "max_traction_force", &ModelParams::max_traction_force },
-};
-
 /// Reads one number under a top-level key; returns "" or the error.
 std::string readNumber(const YAML::Node& root, const std::string& path, const char* key, double& value)
 {
@@ -90,7 +75,7 @@ std::string loadRobotFile(const std::string& path, RobotFile& robot)
     return "robot file " + path + ": must be a map of keys (config/diffbot.yaml)";
   }
   RobotFile read;
-  for (const auto& [key, field] : kPhysicalKeys)
+  for (const auto& [key, field] : diffbot_sim::modelParamKeys())
   {
     const std::string error = readNumber(root, path, key, read.params.*field);
     if (!error.empty())

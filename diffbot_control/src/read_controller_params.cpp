@@ -12,17 +12,7 @@ ControllerParams readControllerParams(const ros::NodeHandle& nh, const ros::Node
 {
   diffbot_msgs::ParamReader reader(nh);
   ControllerParams params;
-  reader.readDouble("K1", params.gains.k1);
-  reader.readDouble("K2", params.gains.k2);
-  reader.readDouble("K3", params.gains.k3);
-  reader.readDouble("control_rate", params.control_rate);
-  reader.readDouble("xy_tolerance", params.xy_tolerance);
-  reader.readDouble("yaw_tolerance", params.yaw_tolerance);
-  reader.readDouble("stopping_time", params.stopping_time);
-  reader.readDouble("max_wheel_speed", params.limits.max_wheel_speed);
-  reader.readDouble("max_linear_velocity", params.limits.max_linear_velocity, kNoLimit);
-  reader.readDouble("max_angular_velocity", params.limits.max_angular_velocity, kNoLimit);
-  reader.readDouble("odom_timeout", params.odom_timeout);
+  readControllerKeys(reader, params);
   reader.readDouble("wheel_radius", params.wheel_radius);
   reader.readDouble("wheel_separation", params.wheel_separation);
   reader.readBool("lockstep", params.lockstep, false);

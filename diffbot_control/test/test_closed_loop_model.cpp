@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "diffbot_control/controller_params.h"
 #include "diffbot_control/posture_law.h"
@@ -38,19 +40,13 @@ const ShippedRobot& shippedRobot()
   static const ShippedRobot shipped = [] {
     ShippedRobot s;
     diffbot_sim::ModelParams& r = s.robot;
-    s.error = test::readYamlNumbers(test::shippedYamlPath(), {
-                                                                 { "wheel_radius", &r.wheel_radius },
-                                                                 { "wheel_separation", &r.wheel_separation },
-                                                                 { "chassis_mass", &r.chassis_mass },
-                                                                 { "wheel_mass", &r.wheel_mass },
-                                                                 { "chassis_inertia", &r.chassis_inertia },
-                                                                 { "wheel_inertia", &r.wheel_inertia },
-                                                                 { "wheel_inertia_diameter", &r.wheel_inertia_diameter },
-                                                                 { "com_offset", &r.com_offset },
-                                                                 { "wheel_loop_gain", &r.wheel_loop_gain },
-                                                                 { "max_traction_force", &r.max_traction_force },
-                                                                 { "physics_rate", &s.physics_rate },
-                                                             });
+    std::vector<std::pair<const char*, double*>> keys;
+    for (const auto& [key, member] : diffbot_sim::modelParamKeys())
+    {
+      keys.emplace_back(key, &(r.*member));
+    }
+    keys.emplace_back("physics_rate", &s.physics_rate);
+    s.error = test::readYamlNumbers(test::shippedYamlPath(), keys);
     if (s.error.empty() && !(std::isfinite(s.physics_rate) && s.physics_rate > 0.0))
     {
       s.error = "physics_rate must be a finite number > 0";

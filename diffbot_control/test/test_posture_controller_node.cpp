@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "diffbot_control/controller_params.h"
 #include "diffbot_msgs/planar.h"
 #include "diffbot_testing/fake_world.h"
 #include "diffbot_testing/goals.h"
@@ -551,6 +552,14 @@ TEST_F(PostureControllerNode, GainsAndTolerancesAreReconfigurableAndInvalidValue
   w.world.setHeld(false);
 }
 
+/// A reader for readControllerKeys() that only collects the names of the keys it requires.
+struct RequiredKeys
+{
+  std::vector<std::string> names;
+  void readDouble(const std::string& key, double& /*value*/) { names.push_back(key); }
+  void readDouble(const std::string& /*key*/, double& /*value*/, double /*default_value*/) {}
+};
+
 /// Runs the node in a namespace holding the test's parameters with one key changed or removed.
 struct BadParamCase
 {
@@ -562,9 +571,12 @@ struct BadParamCase
 
 TEST_F(PostureControllerNode, BadParametersExitNonZeroWithOneLineNamingTheKey)
 {
-  // Everything the controller reads: the wheel geometry and its own keys (none of the simulator's).
-  const char* keys[] = { "wheel_radius", "wheel_separation", "K1", "K2", "K3", "control_rate", "xy_tolerance",
-                         "yaw_tolerance", "stopping_time", "max_wheel_speed", "odom_timeout" };
+  // Everything the controller requires: the wheel geometry and its own keys (none of the simulator's).
+  RequiredKeys required;
+  diffbot_control::ControllerParams unused;
+  diffbot_control::readControllerKeys(required, unused);
+  std::vector<std::string> keys = { "wheel_radius", "wheel_separation" };
+  keys.insert(keys.end(), required.names.begin(), required.names.end());
   const std::vector<BadParamCase> cases = {
     { "K1", XmlRpc::XmlRpcValue(-1.0), "parameter '/bad0/K1' = -1 is invalid", "" },
     { "K2", std::nullopt, "parameter '/bad1/K2' is missing", "" },
@@ -584,10 +596,10 @@ TEST_F(PostureControllerNode, BadParametersExitNonZeroWithOneLineNamingTheKey)
   {
     const BadParamCase& c = cases[i];
     const std::string ns = "/bad" + std::to_string(i);
-    for (const char* key : keys)
+    for (const std::string& key : keys)
     {
       XmlRpc::XmlRpcValue value;
-      ASSERT_TRUE(ros::param::get(std::string("/bot/") + key, value)) << key;
+      ASSERT_TRUE(ros::param::get("/bot/" + key, value)) << key;
       if (c.key != key)
       {
         ros::param::set(ns + "/" + key, value);
@@ -597,7 +609,7 @@ TEST_F(PostureControllerNode, BadParametersExitNonZeroWithOneLineNamingTheKey)
         ros::param::set(ns + "/" + key, *c.value);
       }
     }
-    if (std::find(std::begin(keys), std::end(keys), c.key) == std::end(keys) && c.value)
+    if (std::find(keys.begin(), keys.end(), c.key) == keys.end() && c.value)
     {
       ros::param::set(ns + "/" + c.key, *c.value);  // an optional key
     }

@@ -2,31 +2,38 @@
 
 #include <cmath>
 #include <sstream>
-#include <utility>
 #include <vector>
 
 namespace diffbot_sim
 {
 
+const std::vector<ModelParamKey>& modelParamKeys()
+{
+  static const std::vector<ModelParamKey> keys = {
+    { "wheel_radius", &ModelParams::wheel_radius },
+    { "wheel_separation", &ModelParams::wheel_separation },
+    { "chassis_mass", &ModelParams::chassis_mass },
+    { "wheel_mass", &ModelParams::wheel_mass },
+    { "chassis_inertia", &ModelParams::chassis_inertia },
+    { "wheel_inertia", &ModelParams::wheel_inertia },
+    { "wheel_inertia_diameter", &ModelParams::wheel_inertia_diameter },
+    { "com_offset", &ModelParams::com_offset },
+    { "wheel_loop_gain", &ModelParams::wheel_loop_gain },
+    { "max_traction_force", &ModelParams::max_traction_force },
+  };
+  return keys;
+}
+
 std::string ModelParams::validate() const
 {
-  const std::vector<std::pair<const char*, double>> must_be_positive = {
-    { "wheel_radius", wheel_radius },
-    { "wheel_separation", wheel_separation },
-    { "chassis_mass", chassis_mass },
-    { "wheel_mass", wheel_mass },
-    { "chassis_inertia", chassis_inertia },
-    { "wheel_inertia", wheel_inertia },
-    { "wheel_inertia_diameter", wheel_inertia_diameter },
-    { "wheel_loop_gain", wheel_loop_gain },
-    { "max_traction_force", max_traction_force },
-  };
-  for (const auto& [key, value] : must_be_positive)
+  // Every key but com_offset must be positive; those are checked first, in the table's order.
+  for (const ModelParamKey& key : modelParamKeys())
   {
-    if (!std::isfinite(value) || value <= 0.0)
+    const double value = this->*key.member;
+    if (key.member != &ModelParams::com_offset && (!std::isfinite(value) || value <= 0.0))
     {
       std::ostringstream msg;
-      msg << "parameter '" << key << "' = " << value << " is invalid: it must be a finite number > 0";
+      msg << "parameter '" << key.name << "' = " << value << " is invalid: it must be a finite number > 0";
       return msg.str();
     }
   }

@@ -7,7 +7,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "default_params.h"
@@ -33,21 +32,9 @@ double yamlNumber(const std::string& path, const std::string& key)
 TEST(Defaults, DefaultRobotMirrorIsTheYaml)
 {
   const ModelParams p = test::defaultParams();
-  const std::vector<std::pair<const char*, double>> keys = {
-    { "wheel_radius", p.wheel_radius },
-    { "wheel_separation", p.wheel_separation },
-    { "chassis_mass", p.chassis_mass },
-    { "wheel_mass", p.wheel_mass },
-    { "chassis_inertia", p.chassis_inertia },
-    { "wheel_inertia", p.wheel_inertia },
-    { "wheel_inertia_diameter", p.wheel_inertia_diameter },
-    { "com_offset", p.com_offset },
-    { "wheel_loop_gain", p.wheel_loop_gain },
-    { "max_traction_force", p.max_traction_force },
-  };
-  for (const auto& [key, value] : keys)
+  for (const auto& [key, member] : modelParamKeys())
   {
-    EXPECT_EQ(value, yamlNumber(DIFFBOT_YAML_PATH, key)) << key;
+    EXPECT_EQ(p.*member, yamlNumber(DIFFBOT_YAML_PATH, key)) << key;
   }
 }
 

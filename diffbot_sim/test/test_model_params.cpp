@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,28 +27,30 @@ constexpr double kNegative = -0.5;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-struct Key
-{
-  const char* name;
-  double ModelParams::*member;
-};
-
-/// Every key that must be finite and > 0 (all but com_offset).
-const std::vector<Key> kPositiveKeys = {
-  { "wheel_radius", &ModelParams::wheel_radius },
-  { "wheel_separation", &ModelParams::wheel_separation },
-  { "chassis_mass", &ModelParams::chassis_mass },
-  { "wheel_mass", &ModelParams::wheel_mass },
-  { "chassis_inertia", &ModelParams::chassis_inertia },
-  { "wheel_inertia", &ModelParams::wheel_inertia },
-  { "wheel_inertia_diameter", &ModelParams::wheel_inertia_diameter },
-  { "wheel_loop_gain", &ModelParams::wheel_loop_gain },
-  { "max_traction_force", &ModelParams::max_traction_force },
-};
-
 bool contains(const std::string& text, const std::string& part)
 {
   return text.find(part) != std::string::npos;
+}
+
+TEST(ModelParams, TheKeyTableNamesEveryFieldOnce)
+{
+  const std::vector<ModelParamKey>& keys = modelParamKeys();
+  // ModelParams holds only its doubles: one key per double, no field twice.
+  EXPECT_EQ(keys.size() * sizeof(double), sizeof(ModelParams));
+  std::set<std::string> names;
+  ModelParams marked;
+  for (size_t i = 0; i < keys.size(); ++i)
+  {
+    names.insert(keys[i].name);
+    marked.*keys[i].member = static_cast<double>(i + 1);
+  }
+  EXPECT_EQ(names.size(), keys.size());
+  for (size_t i = 0; i < keys.size(); ++i)
+  {
+    EXPECT_EQ(marked.*keys[i].member, static_cast<double>(i + 1)) << keys[i].name << " shares its field";
+  }
+  EXPECT_STREQ(keys.front().name, "wheel_radius");
+  EXPECT_EQ(keys.front().member, &ModelParams::wheel_radius);
 }
 
 TEST(ModelParams, DefaultsAreValid)
@@ -70,8 +73,12 @@ TEST(ModelParams, EachPositiveKeyRefusesZeroNegativeAndNonFinite)
     const char* printed;  // how the message must show the value
   };
   const std::vector<Bad> bad_values = { { 0.0, "= 0 " }, { kNegative, "= -0.5 " }, { kNaN, "nan" }, { kInf, "inf" } };
-  for (const Key& key : kPositiveKeys)
+  for (const ModelParamKey& key : modelParamKeys())
   {
+    if (key.member == &ModelParams::com_offset)
+    {
+      continue;  // any finite value: ComOffsetMustBeFiniteButMayBeNegativeOrZero
+    }
     for (const Bad& bad : bad_values)
     {
       ModelParams p = defaultParams();

@@ -56,6 +56,31 @@ struct ControllerParams
 };
 
 /**
+ * \brief Reads the controller's own keys into their fields, in one order: the one list of them
+ *        (gains, control_rate, tolerances, stopping_time, the velocity limits, odom_timeout; not the
+ *        robot's wheel geometry, nor the node's lockstep and ~output). The optional
+ *        max_linear_velocity and max_angular_velocity default to kNoLimit.
+ * \tparam Reader has readDouble(key, double& value) for a required key and
+ *         readDouble(key, double& value, double default_value) for an optional one, e.g.
+ *         diffbot_msgs::ParamReader
+ */
+template <class Reader>
+void readControllerKeys(Reader& reader, ControllerParams& params)
+{
+  reader.readDouble("K1", params.gains.k1);
+  reader.readDouble("K2", params.gains.k2);
+  reader.readDouble("K3", params.gains.k3);
+  reader.readDouble("control_rate", params.control_rate);
+  reader.readDouble("xy_tolerance", params.xy_tolerance);
+  reader.readDouble("yaw_tolerance", params.yaw_tolerance);
+  reader.readDouble("stopping_time", params.stopping_time);
+  reader.readDouble("max_wheel_speed", params.limits.max_wheel_speed);
+  reader.readDouble("max_linear_velocity", params.limits.max_linear_velocity, kNoLimit);
+  reader.readDouble("max_angular_velocity", params.limits.max_angular_velocity, kNoLimit);
+  reader.readDouble("odom_timeout", params.odom_timeout);
+}
+
+/**
  * \brief The ~output parameter's value as an OutputType.
  * \param text "wheel_cmd" or "cmd_vel"
  * \param[out] output set on success

@@ -3,6 +3,7 @@
 #include <diffbot_msgs/planar.h>
 
 #include <string>
+#include <vector>
 
 namespace diffbot_sim
 {
@@ -51,6 +52,17 @@ struct ModelParams
    */
   double maxLinearAcceleration() const;
 };
+
+/// \brief One physical key of a robot file and the field of ModelParams it fills.
+struct ModelParamKey
+{
+  const char* name;             ///< the key, e.g. "wheel_radius"
+  double ModelParams::*member;  ///< its field
+};
+
+/// \brief The physical keys, in the order diffbot.yaml lists them: the one table every reader and
+///        writer of a robot file's physical keys goes through.
+const std::vector<ModelParamKey>& modelParamKeys();
 
 // The planar types and conversions shared with the controller (eq 2-4, angle wrapping).
 using diffbot_msgs::planar::BodyVelocity;

@@ -5,7 +5,6 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
-#include <utility>
 
 namespace diffbot_sim
 {
@@ -16,34 +15,15 @@ namespace
 /// Significant digits of the numbers written [-].
 constexpr int kDigits = 7;
 
-using Member = double ModelParams::*;
-
-const std::vector<std::pair<std::string, Member>>& members()
-{
-  static const std::vector<std::pair<std::string, Member>> list = {
-    { "wheel_radius", &ModelParams::wheel_radius },
-    { "wheel_separation", &ModelParams::wheel_separation },
-    { "chassis_mass", &ModelParams::chassis_mass },
-    { "wheel_mass", &ModelParams::wheel_mass },
-    { "chassis_inertia", &ModelParams::chassis_inertia },
-    { "wheel_inertia", &ModelParams::wheel_inertia },
-    { "wheel_inertia_diameter", &ModelParams::wheel_inertia_diameter },
-    { "com_offset", &ModelParams::com_offset },
-    { "wheel_loop_gain", &ModelParams::wheel_loop_gain },
-    { "max_traction_force", &ModelParams::max_traction_force },
-  };
-  return list;
-}
-
 }  // namespace
 
 const std::vector<std::string>& physicalKeys()
 {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> k;
-    for (const auto& [name, member] : members())
+    for (const ModelParamKey& key : modelParamKeys())
     {
-      k.push_back(name);
+      k.push_back(key.name);
     }
     return k;
   }();
@@ -78,7 +58,7 @@ std::string loadRobotFile(const std::string& path, RobotFile& out)
   {
     return "config '" + path + "' is not a YAML map of keys";
   }
-  for (const auto& [name, member] : members())
+  for (const auto& [name, member] : modelParamKeys())
   {
     const YAML::Node node = out.root[name];
     if (!node)
@@ -117,7 +97,7 @@ std::string writeRobotFile(const std::string& path, const RobotFile& config, con
     text << "# " << line << "\n";
   }
   text << "\n# ---- physical model (paper section II) ----\n";
-  for (const auto& [name, member] : members())
+  for (const auto& [name, member] : modelParamKeys())
   {
     const auto it = source.find(name);
     text << "# " << name << ": " << (it == source.end() ? "the config" : it->second) << "\n";
