@@ -5,17 +5,15 @@
 // odometry (issue 12; docs/IDENTIFY.md). The PNG is drawn by scripts/plot_validation.py from the CSV.
 
 #include <ros/package.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "cli.h"
+#include "diffbot_msgs/python_script.h"
 #include "diffbot_sim/identification.h"
 #include "robot_file.h"
 #include "run_bag.h"
@@ -26,7 +24,6 @@ using namespace diffbot_sim::identification;
 
 constexpr const char* kTool = "validate";
 constexpr int kExitOverBound = 3;
-constexpr const char* kPython = "/usr/bin/python3";
 constexpr const char* kPlotScript = "plot_validation.py";
 
 constexpr const char* kUsage =
@@ -51,40 +48,6 @@ bool writeCsv(const std::string& path, const RunData& data, const Validation& v)
   }
   out.close();
   return static_cast<bool>(out);
-}
-
-/// The plot script: beside this executable where installed, else in the package's scripts/ (devel space).
-std::string plotScript()
-{
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec && std::filesystem::exists(self.parent_path() / kPlotScript))
-  {
-    return (self.parent_path() / kPlotScript).string();
-  }
-  const std::string package = ros::package::getPath("diffbot_sim");
-  if (!package.empty() && std::filesystem::exists(package + "/scripts/" + kPlotScript))
-  {
-    return package + "/scripts/" + kPlotScript;
-  }
-  return {};
-}
-
-/// Runs /usr/bin/python3 script csv png; returns its exit status (or -1).
-int plot(const std::string& script, const std::string& csv, const std::string& png)
-{
-  const pid_t pid = fork();
-  if (pid == 0)
-  {
-    execl(kPython, kPython, script.c_str(), csv.c_str(), png.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status))
-  {
-    return -1;
-  }
-  return WEXITSTATUS(status);
 }
 
 }  // namespace
@@ -136,12 +99,12 @@ int main(int argc, char** argv)
   }
   if (!png.empty())
   {
-    const std::string script = plotScript();
+    const std::string script = diffbot_msgs::findScript(kPlotScript, ros::package::getPath("diffbot_sim"));
     if (script.empty())
     {
       return fail(kTool, kExitBadInput, std::string("cannot find ") + kPlotScript + " (source the workspace)");
     }
-    const int status = plot(script, csv, png);
+    const int status = diffbot_msgs::runPythonScript(script, { csv, png });
     if (status != 0)
     {
       return fail(kTool, kExitBadInput, "the plot script failed (status " + std::to_string(status) + ")");
