@@ -62,6 +62,10 @@ add_library(${PROJECT_NAME}_core
   src/model_params.cpp
   src/simulator.cpp
 )
+# A shared library's exported functions may be replaced at load time (ELF interposition), so GCC
+# calls them through the PLT and never inlines them into each other: the model step's four stages
+# would each call the exported body-rate and traction functions. We do not interpose them.
+target_compile_options(${PROJECT_NAME}_core PRIVATE -fno-semantic-interposition)
 
 # Parameter reading from the ROS parameter server, shared by the nodes of every package.
 add_library(${PROJECT_NAME}_params src/param_reader.cpp)

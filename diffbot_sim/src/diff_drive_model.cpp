@@ -34,8 +34,11 @@ DiffDriveModel::DiffDriveModel(const ModelParams& params) : params_(params)
   {
     throw std::invalid_argument(error);
   }
-  effective_mass_ = params_.effectiveMass();
-  effective_inertia_ = params_.effectiveInertia();
+  inverse_radius_ = 1.0 / params_.wheel_radius;
+  inverse_mass_ = 1.0 / params_.effectiveMass();
+  inverse_inertia_ = 1.0 / params_.effectiveInertia();
+  half_track_ = params_.wheel_separation / 2.0;
+  mc_d_ = params_.chassis_mass * params_.com_offset;
 }
 
 bool DiffDriveModel::setWheelReferences(const WheelSpeeds& reference)
@@ -48,36 +51,46 @@ bool DiffDriveModel::setWheelReferences(const WheelSpeeds& reference)
   return true;
 }
 
+// Inline: the step's four stages call it; private, so every call is in this file.
+[[gnu::always_inline]] inline DiffDriveModel::BodyRates DiffDriveModel::bodyRates(double v, double omega) const
+{
+  // Inverse of eq 4; the divisions by r, m + 2 J_w / r^2 and J + L^2 J_w / (2 r^2) are
+  // multiplications by their inverses (computed once): they were the longest latencies in the
+  // chain of an RK4 step's four stages.
+  const double half_track_rate = omega * half_track_;
+  BodyRates rates;
+  rates.wheel_right = (v + half_track_rate) * inverse_radius_;
+  rates.wheel_left = (v - half_track_rate) * inverse_radius_;
+  const double force_r =
+      tractionForce(params_.wheel_loop_gain, params_.max_traction_force, reference_.right, rates.wheel_right);
+  const double force_l =
+      tractionForce(params_.wheel_loop_gain, params_.max_traction_force, reference_.left, rates.wheel_left);
+  // tau = r F, so (tau_R + tau_L) / r = F_R + F_L and L / (2r) (tau_R - tau_L) = L / 2 (F_R - F_L).
+  rates.dv = (force_r + force_l + mc_d_ * omega * omega) * inverse_mass_;                // eq 14
+  rates.domega = (half_track_ * (force_r - force_l) - mc_d_ * omega * v) * inverse_inertia_;  // eq 15
+  return rates;
+}
+
 Eigen::Vector2d DiffDriveModel::accelerations(double v, double omega) const
 {
-  const double r = params_.wheel_radius;
-  const double track = params_.wheel_separation;
-  const WheelSpeeds wheels = wheelSpeedsFromBody({ v, omega }, r, track);
-  const double force_r =
-      tractionForce(params_.wheel_loop_gain, params_.max_traction_force, reference_.right, wheels.right);
-  const double force_l =
-      tractionForce(params_.wheel_loop_gain, params_.max_traction_force, reference_.left, wheels.left);
-  // tau = r F, so (tau_R + tau_L) / r = F_R + F_L and L / (2r) (tau_R - tau_L) = L / 2 (F_R - F_L).
-  const double mc_d = params_.chassis_mass * params_.com_offset;
-  return { (force_r + force_l + mc_d * omega * omega) / effective_mass_,                       // eq 14
-           (track / 2.0 * (force_r - force_l) - mc_d * omega * v) / effective_inertia_ };     // eq 15
+  const BodyRates rates = bodyRates(v, omega);
+  return { rates.dv, rates.domega };
 }
 
 DiffDriveModel::Vector DiffDriveModel::derivative(const Vector& s) const
 {
   const double v = s[kV];
   const double omega = s[kOmega];
-  const WheelSpeeds wheels = wheelSpeedsFromBody({ v, omega }, params_.wheel_radius, params_.wheel_separation);
-  const Eigen::Vector2d accel = accelerations(v, omega);
+  const BodyRates rates = bodyRates(v, omega);
 
   Vector ds;
   ds[kX] = v * std::cos(s[kPhi]);  // eq 1
   ds[kY] = v * std::sin(s[kPhi]);  // eq 1
   ds[kPhi] = omega;                // eq 1
-  ds[kV] = accel[0];
-  ds[kOmega] = accel[1];
-  ds[kThetaR] = wheels.right;
-  ds[kThetaL] = wheels.left;
+  ds[kV] = rates.dv;
+  ds[kOmega] = rates.domega;
+  ds[kThetaR] = rates.wheel_right;
+  ds[kThetaL] = rates.wheel_left;
   return ds;
 }
 
@@ -96,6 +109,36 @@ bool DiffDriveModel::stepVelocities(double dt)
 
 namespace
 {
+/// Largest heading change between RK4 stages (omega times half a step, or a step) for which
+/// turnHeading() takes its series [rad]: the first term it leaves out is below 3e-24 of the result.
+constexpr double kSeriesTurn = 1e-2;
+
+/// Cosine and sine of a heading [-].
+struct Heading
+{
+  double cos, sin;
+};
+
+/**
+ * \brief The heading phi + turn from that of phi, by angle addition, the small turn's cosine and
+ *        sine from their Taylor series (to turn^8 and turn^7); a larger turn by libm.
+ *
+ * An RK4 step evaluates cos and sin of phi at four stages that differ by omega dt / 2 or omega dt:
+ * one libm pair a step instead of four (they were the largest cost of the step, see
+ * docs/BENCHMARKS.md). The result differs from libm's at phi + turn by rounding only.
+ */
+inline Heading turnHeading(const Heading& heading, double phi, double turn)
+{
+  if (std::abs(turn) > kSeriesTurn)
+  {
+    return { std::cos(phi + turn), std::sin(phi + turn) };
+  }
+  const double t2 = turn * turn;
+  const double cos_turn = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+  const double sin_turn = turn * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0)));
+  return { heading.cos * cos_turn - heading.sin * sin_turn, heading.sin * cos_turn + heading.cos * sin_turn };
+}
+
 /// The derivative of the state at one RK4 stage (eq 1, 14-16); x, y and the wheel angles do not
 /// enter it, so a stage needs only phi, v and omega.
 struct StageRate
@@ -110,36 +153,31 @@ bool DiffDriveModel::step(double dt)
   {
     return false;
   }
-  // rk4Step() over derivative(), written out per component: the same floating-point operations in
-  // the same order (so the same bits, see test_diff_drive_model's WrittenOutStepIsTheGenericRk4),
-  // without 7-vector temporaries, and with the wheel speeds computed once per stage.
-  const double r = params_.wheel_radius;
-  const double half_track = params_.wheel_separation / 2.0;
-  const double gain = params_.wheel_loop_gain;
-  const double max_force = params_.max_traction_force;
-  const double mc_d = params_.chassis_mass * params_.com_offset;
-  const auto rate = [&](double phi, double v, double omega) {
-    const double half_track_rate = omega * params_.wheel_separation / 2.0;  // as wheelSpeedsFromBody()
-    const double wheel_r = (v + half_track_rate) / r;
-    const double wheel_l = (v - half_track_rate) / r;
-    const double force_r = tractionForce(gain, max_force, reference_.right, wheel_r);  // eq 16
-    const double force_l = tractionForce(gain, max_force, reference_.left, wheel_l);
+  // rk4Step() over derivative(), written out per component, without 7-vector temporaries: the same
+  // operations in the same order but for the heading's cos and sin at the stages 2-4, which come
+  // from the stage-1 values and the stage's turn (turnHeading()). test_diff_drive_model's
+  // WrittenOutStep... compares it with rk4Step() over derivative() and with the textbook step.
+  const auto rate = [this](const Heading& heading, double v, double omega) {
+    const BodyRates body = bodyRates(v, omega);
     StageRate k;
-    k.x = v * std::cos(phi);  // eq 1
-    k.y = v * std::sin(phi);
+    k.x = v * heading.cos;  // eq 1
+    k.y = v * heading.sin;
     k.phi = omega;
-    k.v = (force_r + force_l + mc_d * omega * omega) / effective_mass_;                  // eq 14
-    k.omega = (half_track * (force_r - force_l) - mc_d * omega * v) / effective_inertia_;  // eq 15
-    k.theta_r = wheel_r;
-    k.theta_l = wheel_l;
+    k.v = body.dv;
+    k.omega = body.domega;
+    k.theta_r = body.wheel_right;
+    k.theta_l = body.wheel_left;
     return k;
   };
   const double half_dt = 0.5 * dt;
   const ModelState& s = state_;
-  const StageRate k1 = rate(s.phi, s.v, s.omega);
-  const StageRate k2 = rate(s.phi + half_dt * k1.phi, s.v + half_dt * k1.v, s.omega + half_dt * k1.omega);
-  const StageRate k3 = rate(s.phi + half_dt * k2.phi, s.v + half_dt * k2.v, s.omega + half_dt * k2.omega);
-  const StageRate k4 = rate(s.phi + dt * k3.phi, s.v + dt * k3.v, s.omega + dt * k3.omega);
+  const Heading heading{ std::cos(s.phi), std::sin(s.phi) };
+  const StageRate k1 = rate(heading, s.v, s.omega);
+  const StageRate k2 =
+      rate(turnHeading(heading, s.phi, half_dt * k1.phi), s.v + half_dt * k1.v, s.omega + half_dt * k1.omega);
+  const StageRate k3 =
+      rate(turnHeading(heading, s.phi, half_dt * k2.phi), s.v + half_dt * k2.v, s.omega + half_dt * k2.omega);
+  const StageRate k4 = rate(turnHeading(heading, s.phi, dt * k3.phi), s.v + dt * k3.v, s.omega + dt * k3.omega);
   const double sixth_dt = dt / 6.0;
   const auto advance = [&](double value, double StageRate::*component) {
     return value + sixth_dt * (k1.*component + 2.0 * k2.*component + 2.0 * k3.*component + k4.*component);

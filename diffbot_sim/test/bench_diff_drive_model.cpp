@@ -37,15 +37,15 @@ void BM_ModelStep(benchmark::State& state)
 }
 BENCHMARK(BM_ModelStep);
 
-/// The baseline: the same step as rk4Step() over the 7-vector derivative() (the model's step before
-/// it was written out; the same bits, see test_diff_drive_model).
+/// The baseline: the step as it was before (the 7-vector RK4 of the textbook form, with its
+/// divisions; test_diff_drive_model shows it the same to rounding).
 void BM_ModelStepGenericRk4(benchmark::State& state)
 {
   DiffDriveModel model(defaultParams());
   model.setWheelReferences(kCommand);
   for (auto _ : state)
   {
-    model.setState(diffbot_sim::test::genericRk4Step(model, kStep));
+    model.setState(diffbot_sim::test::previousStep(model, kStep));
     benchmark::DoNotOptimize(model);
   }
   state.SetItemsProcessed(state.iterations());

@@ -346,44 +346,59 @@ TEST(DiffDriveModel, MatrixFormMatchesEq14And15)
 
 // ---- the written-out step ------------------------------------------------------------------------
 
-TEST(DiffDriveModelStep, WrittenOutStepIsTheGenericRk4BitForBit)
+TEST(DiffDriveModelStep, WrittenOutStepIsTheGenericRk4AndTheTextbookStepToRounding)
 {
-  // step() is rk4Step() over derivative() written out per component; it must give the same bits,
-  // step after step, through saturation, reversals, spins that wrap phi, and with d > 0 and d < 0.
+  // step() is rk4Step() over derivative() written out per component, the stages' headings by angle
+  // addition; from the same state it must give the same step as that generic RK4 and as the
+  // textbook form it replaced (divisions instead of multiplications by inverses), to rounding, step
+  // after step, through saturation, reversals, spins that wrap phi, with d > 0 and d < 0, and at a
+  // long step whose stage turns take libm rather than the series.
+  constexpr double kRoundingPerStep = 1e-14;  // relative, or absolute below 1 [-]
+  constexpr double kLongStep = 0.02;          // physics at 50 Hz: a spin turns 0.05 rad a step [s]
   struct Segment
   {
     WheelSpeeds reference;  // [rad/s]
-    long steps;             // [steps of kNodeStep]
+    double duration;        // [s]
   };
   const Segment kProfile[] = {
-    { { 6.0, 6.0 }, 800 },     // saturated start, straight
-    { { 5.0, 2.0 }, 1500 },    // arc
-    { { -6.0, -6.0 }, 1200 },  // reversal, saturated
-    { { 6.0, -6.0 }, 3000 },   // spin: phi wraps several times
-    { { -1.0, 4.0 }, 2000 },   // reverse arc the other way
-    { { 0.0, 0.0 }, 1500 },    // coast to rest
+    { { 6.0, 6.0 }, 0.8 },     // saturated start, straight
+    { { 5.0, 2.0 }, 1.5 },     // arc
+    { { -6.0, -6.0 }, 1.2 },   // reversal, saturated
+    { { 6.0, -6.0 }, 3.0 },    // spin: phi wraps several times
+    { { -1.0, 4.0 }, 2.0 },    // reverse arc the other way
+    { { 0.0, 0.0 }, 1.5 },     // coast to rest
   };
   constexpr double kComOffsets[] = { -0.02, 0.03 };  // d behind and ahead of the axle [m]
-  for (const double com_offset : kComOffsets)
+  for (const double dt : { kNodeStep, kLongStep })
   {
-    ModelParams params = defaultParams();
-    params.com_offset = com_offset;
-    DiffDriveModel model(params);
-    ASSERT_TRUE(model.setPose(0.3, -0.2, 3.0));
-    long compared = 0;
-    for (const Segment& segment : kProfile)
+    for (const double com_offset : kComOffsets)
     {
-      ASSERT_TRUE(model.setWheelReferences(segment.reference));
-      for (long i = 0; i < segment.steps; ++i, ++compared)
+      ModelParams params = defaultParams();
+      params.com_offset = com_offset;
+      DiffDriveModel model(params);
+      ASSERT_TRUE(model.setPose(0.3, -0.2, 3.0));
+      long compared = 0;
+      for (const Segment& segment : kProfile)
       {
-        const ModelState expected = test::genericRk4Step(model, kNodeStep);
-        ASSERT_TRUE(model.step(kNodeStep));
-        const ModelState& got = model.state();
-        ASSERT_EQ(DiffDriveModel::toVector(got), DiffDriveModel::toVector(expected))
-            << "d = " << com_offset << " m, step " << compared;
+        ASSERT_TRUE(model.setWheelReferences(segment.reference));
+        for (long i = 0; i < std::lround(segment.duration / dt); ++i, ++compared)
+        {
+          const DiffDriveModel::Vector generic = DiffDriveModel::toVector(test::genericRk4Step(model, dt));
+          const DiffDriveModel::Vector textbook = DiffDriveModel::toVector(test::previousStep(model, dt));
+          ASSERT_TRUE(model.step(dt));
+          const DiffDriveModel::Vector got = DiffDriveModel::toVector(model.state());
+          for (int k = 0; k < got.size(); ++k)
+          {
+            const double bound = kRoundingPerStep * std::max(1.0, std::abs(textbook[k]));
+            // phi near +-pi may wrap on either side of the cut.
+            const double wrap = k == 2 ? 2.0 * M_PI * std::round((got[k] - textbook[k]) / (2.0 * M_PI)) : 0.0;
+            ASSERT_NEAR(got[k] - wrap, textbook[k], bound) << "component " << k << ", dt " << dt << ", step " << compared;
+            ASSERT_NEAR(got[k] - wrap, generic[k], bound) << "component " << k << ", dt " << dt << ", step " << compared;
+          }
+        }
       }
+      EXPECT_GT(std::abs(model.state().theta_r - model.state().theta_l), 2.0 * M_PI) << "the spin did not wrap phi";
     }
-    EXPECT_GT(std::abs(model.state().theta_r - model.state().theta_l), 2.0 * M_PI) << "the spin did not wrap phi";
   }
 }
 

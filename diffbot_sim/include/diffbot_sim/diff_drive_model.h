@@ -119,8 +119,21 @@ public:
 
 private:
   ModelParams params_;
-  double effective_mass_;     // m + 2 J_w / r^2 [kg]
-  double effective_inertia_;  // J + L^2 J_w / (2 r^2) [kg m^2]
+  /// What the state's v and omega give at the current references (eq 4, 14-16).
+  struct BodyRates
+  {
+    double wheel_right;  ///< omega_R [rad/s]
+    double wheel_left;   ///< omega_L [rad/s]
+    double dv;           ///< dv/dt [m/s^2]
+    double domega;       ///< domega/dt [rad/s^2]
+  };
+  BodyRates bodyRates(double v, double omega) const;
+
+  double inverse_radius_;   // 1 / r [1/m]
+  double inverse_mass_;     // 1 / (m + 2 J_w / r^2) [1/kg]
+  double inverse_inertia_;  // 1 / (J + L^2 J_w / (2 r^2)) [1/(kg m^2)]
+  double half_track_;       // L / 2 [m]
+  double mc_d_;             // m_c d [kg m]
   ModelState state_;
   WheelSpeeds reference_;
 };
