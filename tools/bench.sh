@@ -72,7 +72,7 @@ runs = {b['run_name']: b for b in json.load(open(sys.argv[1]))['benchmarks'] if 
 scale = {'ns': 1.0, 'us': 1e3, 'ms': 1e6}
 for name, label, unit, div in [('BM_ModelStep', 'model step (RK4; CPU; median)', 'ns', 1.0),
                                ('BM_ModelStepGenericRk4', 'model step before: generic 7-vector RK4 (CPU; median)', 'ns', 1.0),
-                               ('BM_StepTrigonometry', 'of a step: its 4 sin/cos pairs (CPU; median)', 'ns', 1.0),
+                               ('BM_StepTrigonometry', '4 libm sin/cos pairs: what the step computed before; now 1 (CPU; median)', 'ns', 1.0),
                                ('BM_SimulatedSecond', 'one simulated second at 1 kHz (CPU)', 'us', 1e3),
                                ('BM_SimulatorPeriod', 'simulator period: 10 steps + watchdog (CPU)', 'us', 1e3)]:
     b = runs[name]

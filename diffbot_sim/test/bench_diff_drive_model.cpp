@@ -52,8 +52,9 @@ void BM_ModelStepGenericRk4(benchmark::State& state)
 }
 BENCHMARK(BM_ModelStepGenericRk4);
 
-/// What bounds the step: the cos and sin of the heading at the four RK4 stages (eq 1), as
-/// the step computes them (one sin/cos pair per stage, the stage angles a little apart).
+/// What bounded the step: cos and sin of the heading at the four RK4 stages (eq 1) by libm, one
+/// pair per stage, the stage angles a little apart, as the step computed them before it took one
+/// pair and angle addition (diff_drive_model.cpp, turnHeading()).
 void BM_StepTrigonometry(benchmark::State& state)
 {
   constexpr double kStageTurn = 1e-3;  ///< heading change between stages [rad], about omega dt / 2
