@@ -109,41 +109,45 @@ struct Odometry
   diffbot_msgs::planar::BodyVelocity velocity;  ///< twist v [m/s], omega [rad/s]
 };
 
+/// A planar pose as a message carries it: the position and the quaternion of tf2's setRPY(0, 0, yaw).
+diffbot_msgs::planar::PoseInput poseMessage(double x, double y, double yaw)
+{
+  tf2::Quaternion rotation;
+  rotation.setRPY(0.0, 0.0, yaw);
+  diffbot_msgs::planar::PoseInput input;
+  input.px = x;
+  input.py = y;
+  input.qx = rotation.x();
+  input.qy = rotation.y();
+  input.qz = rotation.z();
+  input.qw = rotation.w();
+  return input;
+}
+
 Odometry odometryOf(const diffbot_sim::Simulator& sim)
 {
   const diffbot_sim::ModelState& s = sim.model().state();
   Odometry odom;
   odom.stamp_ns = static_cast<int64_t>(ros::Time(sim.time()).toNSec());
-  tf2::Quaternion rotation;
-  rotation.setRPY(0.0, 0.0, s.phi);
-  diffbot_msgs::planar::PoseInput input;
-  input.px = s.x;
-  input.py = s.y;
-  input.qx = rotation.x();
-  input.qy = rotation.y();
-  input.qz = rotation.z();
-  input.qw = rotation.w();
+  const diffbot_msgs::planar::PoseInput input = poseMessage(s.x, s.y, s.phi);
   const diffbot_msgs::planar::PoseCheck check = diffbot_msgs::planar::checkPlanarPose(input, "odom pose.pose");
   if (!check.valid)
   {
     throw std::runtime_error("the simulator's odometry was refused: " + check.error);
   }
   odom.controller_pose = check.pose;
-  odom.runner_phi = diffbot_msgs::planar::wrapAngle(tf2::getYaw(rotation));
+  odom.runner_phi =
+      diffbot_msgs::planar::wrapAngle(tf2::getYaw(tf2::Quaternion(input.qx, input.qy, input.qz, input.qw)));
   odom.velocity = { s.v, s.omega };
   return odom;
 }
 
-/// The goal as the controller gets it from the scenario runner: the go_to_pose target's quaternion
-/// (z = sin(yaw / 2), w = cos(yaw / 2)) read back by checkPlanarPose, as the controller reads it.
+/// The goal as the controller gets it from the scenario runner: the go_to_pose target (its
+/// quaternion from tf2's setRPY, as the runner makes it) read back by checkPlanarPose, as the controller reads it.
 Pose2D goalAsSent(const Pose2D& goal)
 {
-  diffbot_msgs::planar::PoseInput input;
-  input.px = goal.x;
-  input.py = goal.y;
-  input.qz = std::sin(goal.yaw / 2.0);
-  input.qw = std::cos(goal.yaw / 2.0);
-  const diffbot_msgs::planar::PoseCheck check = diffbot_msgs::planar::checkPlanarPose(input, "target_pose.pose");
+  const diffbot_msgs::planar::PoseCheck check =
+      diffbot_msgs::planar::checkPlanarPose(poseMessage(goal.x, goal.y, goal.yaw), "target_pose.pose");
   if (!check.valid)
   {
     throw std::invalid_argument("the controller would refuse the goal: " + check.error);

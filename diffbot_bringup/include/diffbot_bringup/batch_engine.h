@@ -11,7 +11,7 @@
 //   and publishes odometry stamped ros::Time(steps / physics_rate); its orientation is the
 //   quaternion of tf2's setRPY(0, 0, phi);
 // - the goal reaches the controller as the runner sends it: a go_to_pose target with the quaternion
-//   z = sin(yaw / 2), w = cos(yaw / 2), read back by checkPlanarPose(); the summary's yaw_error is
+//   of tf2's setRPY(0, 0, yaw), read back by checkPlanarPose(); the summary's yaw_error is
 //   taken against the goal yaw as given;
 // - the controller takes each odometry sample as its callback does (checkPlanarPose of that
 //   quaternion, received at its stamp in lockstep) and ticks at the samples stamped on its grid
