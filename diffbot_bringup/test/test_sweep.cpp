@@ -168,6 +168,23 @@ TEST(SweepSpec, errorsNameTheKeyAndTheValue)
             std::string::npos);
 }
 
+TEST(SweepSpec, everyShippedGridIsValid)
+{
+  const std::filesystem::path folder = std::filesystem::path(DIFFBOT_DEFAULT_GRID_PATH).parent_path();
+  size_t grids = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+  {
+    if (entry.path().extension() == ".yaml")
+    {
+      SweepSpec spec;
+      EXPECT_EQ(loadSweepSpec(entry.path().string(), spec), "") << entry.path();
+      EXPECT_FALSE(spec.runs().empty()) << entry.path();
+      ++grids;
+    }
+  }
+  EXPECT_GE(grids, 3u) << "default, gains and bench in " << folder;
+}
+
 TEST(SweepSpec, aScenarioIsEachGoalFromItsStart)
 {
   Scenario scenario;

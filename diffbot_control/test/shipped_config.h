@@ -138,5 +138,20 @@ public:
   void SetUp() override { ASSERT_EQ(shippedConfig().error, "") << "the shipped configuration is needed"; }
 };
 
+/**
+ * \brief The body of a test binary's main(): gtest, with ShippedConfigEnvironment and any further
+ *        environments (gtest owns them).
+ */
+inline int runTestsWithShippedConfig(int argc, char** argv, const std::vector<::testing::Environment*>& more = {})
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  ::testing::AddGlobalTestEnvironment(new ShippedConfigEnvironment);
+  for (::testing::Environment* environment : more)
+  {
+    ::testing::AddGlobalTestEnvironment(environment);
+  }
+  return RUN_ALL_TESTS();
+}
+
 }  // namespace test
 }  // namespace diffbot_control

@@ -258,8 +258,5 @@ TEST(ClosedLoopModel, GoalWithOrientationIsReached)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  testing::AddGlobalTestEnvironment(new diffbot_control::test::ShippedConfigEnvironment);
-  testing::AddGlobalTestEnvironment(new diffbot_control::ShippedRobotEnvironment);
-  return RUN_ALL_TESTS();
+  return diffbot_control::test::runTestsWithShippedConfig(argc, argv, { new diffbot_control::ShippedRobotEnvironment });
 }

@@ -74,7 +74,5 @@ TEST(Defaults, RobotDefaultsInCodeAreTheDefaultRobots)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  testing::AddGlobalTestEnvironment(new diffbot_control::test::ShippedConfigEnvironment);
-  return RUN_ALL_TESTS();
+  return diffbot_control::test::runTestsWithShippedConfig(argc, argv);
 }

@@ -566,7 +566,5 @@ TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
 
 int main(int argc, char** argv)
 {
-  testing::InitGoogleTest(&argc, argv);
-  testing::AddGlobalTestEnvironment(new diffbot_control::test::ShippedConfigEnvironment);
-  return RUN_ALL_TESTS();
+  return diffbot_control::test::runTestsWithShippedConfig(argc, argv);
 }
