@@ -23,16 +23,11 @@ namespace diffbot_bringup
 namespace yaml_fields
 {
 
-std::string readNumber(const YAML::Node& map, const std::string& key, const std::string& where, double& value)
+std::string readScalarNumber(const YAML::Node& node, const std::string& what, double& value)
 {
-  const YAML::Node node = map[key];
-  if (!node)
-  {
-    return where + ": missing key '" + key + "'";
-  }
   if (!node.IsScalar())
   {
-    return where + ": '" + key + "' must be a number";
+    return what + " must be a number";
   }
   try
   {
@@ -40,13 +35,23 @@ std::string readNumber(const YAML::Node& map, const std::string& key, const std:
   }
   catch (const YAML::Exception&)
   {
-    return where + ": '" + key + "' = '" + node.Scalar() + "' is not a number";
+    return what + " = '" + node.Scalar() + "' is not a number";
   }
   if (!std::isfinite(value))
   {
-    return where + ": '" + key + "' = '" + node.Scalar() + "' is not finite";
+    return what + " = '" + node.Scalar() + "' is not finite";
   }
   return "";
+}
+
+std::string readNumber(const YAML::Node& map, const std::string& key, const std::string& where, double& value)
+{
+  const YAML::Node node = map[key];
+  if (!node)
+  {
+    return where + ": missing key '" + key + "'";
+  }
+  return readScalarNumber(node, where + ": '" + key + "'", value);
 }
 
 std::string checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& where)

@@ -22,11 +22,6 @@ constexpr int kMaxAxisCount = 10000;
 /// The name of the configuration's own gains when the grid gives no gain sets [-].
 constexpr const char* kConfigGainSet = "config";
 
-std::string formatCount(size_t value)
-{
-  return std::to_string(value);
-}
-
 /**
  * Reads one axis: a list of numbers, or {min, max, count} (count values from min to max, both
  * included; count 1 is min alone), or for a heading axis {count} alone (count headings evenly over
@@ -48,10 +43,9 @@ std::string readAxis(const YAML::Node& root, const std::string& key, bool headin
     }
     for (size_t i = 0; i < node.size(); ++i)
     {
-      YAML::Node item;
-      item["value"] = node[i];
       double value = 0.0;
-      const std::string error = readNumber(item, "value", "grid: " + key + "[" + std::to_string(i) + "]", value);
+      const std::string error =
+          yaml_fields::readScalarNumber(node[i], "grid: " + key + "[" + std::to_string(i) + "]", value);
       if (!error.empty())
       {
         return error;
@@ -281,7 +275,7 @@ std::string parseSweepSpec(const std::string& yaml_text, SweepSpec& spec)
                        std::max<size_t>(1, parsed.gain_sets.size());
   if (total > kMaxSweepRuns)
   {
-    return "grid: " + formatCount(total) + " runs, more than " + formatCount(kMaxSweepRuns);
+    return "grid: " + std::to_string(total) + " runs, more than " + std::to_string(kMaxSweepRuns);
   }
   spec = parsed;
   return "";

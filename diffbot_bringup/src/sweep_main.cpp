@@ -138,9 +138,9 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
 class ProgressBar
 {
 public:
-  ProgressBar(size_t total, bool enabled) : total_(total), enabled_(enabled)
+  ProgressBar(size_t total, bool enabled) : total_(total)
   {
-    if (enabled_)
+    if (enabled)
     {
       drawer_ = std::thread([this] {
         while (!stop_)
@@ -181,7 +181,6 @@ private:
   }
 
   size_t total_;
-  bool enabled_;
   std::atomic<bool> stop_{ false };
   std::thread drawer_;
 };
@@ -299,7 +298,6 @@ int main(int argc, char** argv)
 
   csv << diffbot_bringup::sweepCsvHeader() << "\n";
   size_t reached = 0;
-  size_t failed = 0;
   double simulated = 0.0;
   for (size_t k = 0; k < sets.size(); ++k)
   {
@@ -316,7 +314,6 @@ int main(int argc, char** argv)
         paths << diffbot_bringup::formatSweepPath(sets[k], runs[i], result);
       }
       reached += result.summary.reached ? 1 : 0;
-      failed += result.summary.reached ? 0 : 1;
       simulated += result.simulated_time;
     }
   }
@@ -328,7 +325,7 @@ int main(int argc, char** argv)
   }
   std::printf("sweep: %zu runs (%zu gain set%s), %zu reached, %zu not; %.1f robot-seconds simulated in %.3f s wall "
               "on %u threads: %.0f runs/s, %.0f robot-s/s (%.0f per thread); %s\n",
-              total, sets.size(), sets.size() == 1 ? "" : "s", reached, failed, simulated, wall, threads,
+              total, sets.size(), sets.size() == 1 ? "" : "s", reached, total - reached, simulated, wall, threads,
               total / wall, simulated / wall, simulated / wall / threads, csv_path.c_str());
   std::fflush(stdout);
 

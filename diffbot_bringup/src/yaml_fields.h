@@ -15,6 +15,9 @@ namespace diffbot_bringup
 namespace yaml_fields
 {
 
+/// \brief Reads a node that must be a finite number; `what` names it in the error ("<what> = '<text>' is not ...").
+std::string readScalarNumber(const YAML::Node& node, const std::string& what, double& value);
+
 /// \brief Reads the required finite number `key` of a map node; returns an error line or empty.
 std::string readNumber(const YAML::Node& map, const std::string& key, const std::string& where, double& value);
 
