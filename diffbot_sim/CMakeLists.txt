@@ -6,6 +6,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs
   diagnostic_updater
   diffbot_msgs
   geometry_msgs
@@ -32,6 +33,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core  # the ROS-free model library alone; the node's libraries are its own
   CATKIN_DEPENDS
+    diagnostic_msgs
     diagnostic_updater
     diffbot_msgs
     geometry_msgs

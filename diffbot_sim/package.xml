@@ -26,6 +26,7 @@
   <depend>tf2_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>

@@ -2,6 +2,7 @@
 
 #include <diffbot_msgs/WheelVelocities.h>
 #include <diffbot_msgs/param_reader.h>
+#include <diffbot_sim/diagnostic_names.h>
 #include <geometry_msgs/Twist.h>
 
 #include <boost/make_shared.hpp>
@@ -44,7 +45,6 @@ ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pri
   reader.readDouble("odom_timeout", odom_timeout_, odom_timeout_);
   double subscribers = wait_for_subscribers_;
   reader.readDouble("wait_for_subscribers", subscribers, subscribers);
-  reader.readDouble("settle_time", settle_time_, settle_time_);
   reader.readDouble("drain_time", drain_time_, drain_time_);
   if (!reader.ok())
   {
@@ -70,9 +70,13 @@ ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pri
   {
     refuse("control_rate", "= " + std::to_string(control_rate_) + " must be > 0");
   }
-  if (!(odom_timeout_ > 0.0) || !(settle_time_ >= 0.0) || !(drain_time_ >= 0.0))
+  if (!(odom_timeout_ > 0.0))
   {
-    refuse("odom_timeout", "must be > 0, and settle_time and drain_time >= 0");
+    refuse("odom_timeout", "= " + std::to_string(odom_timeout_) + " must be > 0");
+  }
+  if (!(drain_time_ >= 0.0))
+  {
+    refuse("drain_time", "= " + std::to_string(drain_time_) + " must be >= 0");
   }
   if (!(subscribers >= 0.0) || subscribers != std::floor(subscribers))
   {
@@ -106,6 +110,10 @@ ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pri
   odom_sub_ = nh_.subscribe("odom", kQueueSize, &ExciteDriver::odomCallback, this, ros::TransportHints().tcpNoDelay());
   joint_sub_ = nh_.subscribe("joint_states", kQueueSize, &ExciteDriver::jointCallback, this,
                              ros::TransportHints().tcpNoDelay());
+  if (lockstep_)
+  {
+    diagnostics_sub_ = nh_.subscribe("/diagnostics", kQueueSize, &ExciteDriver::diagnosticsCallback, this);
+  }
   if (!bag_path_.empty())
   {
     try
@@ -155,6 +163,10 @@ void ExciteDriver::record(const std::string& topic, const ros::Time& stamp, cons
     return;
   }
   const ros::Time time = std::max(stamp.isZero() ? ros::Time::now() : stamp, ros::TIME_MIN);
+  if (time < record_from_)
+  {
+    return;  // lockstep: a backlog from before the bag's first tick
+  }
   try
   {
     bag_.write(topic, time, msg);
@@ -231,21 +243,79 @@ void ExciteDriver::jointCallback(const sensor_msgs::JointState::ConstPtr& msg)
   }
 }
 
+void ExciteDriver::diagnosticsCallback(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
+{
+  const auto report = diffbot_sim::findLockstepReport(*msg, command_pub_.getTopic());
+  if (!started_ && in_step_tick_ns_ < 0 && report && report->level == diagnostic_msgs::DiagnosticStatus::OK &&
+      report->tick_ns >= 0)
+  {
+    in_step_tick_ns_ = report->tick_ns;
+  }
+}
+
 void ExciteDriver::answerTick(bool force)
 {
-  // Lockstep: the odometry stamped at a tick drives that tick, once the tick's joint states are in
-  // too; the simulator waits for the answer, so everything it published before is in the bag.
-  if (!started_ || finishing_ || !isControlTick(odom_stamp_) || odom_stamp_ <= last_tick_)
+  if (finishing_ || !isControlTick(odom_stamp_) || odom_stamp_ <= last_tick_)
   {
     return;
   }
+  if (!started_)
+  {
+    // Zero at once, so that the simulator goes on in step until it reports so.
+    last_tick_ = odom_stamp_;
+    if (startBlocker(odom_stamp_).empty())
+    {
+      startAt(odom_stamp_);
+    }
+    publish({}, odom_stamp_);
+    return;
+  }
+  // The odometry stamped at a tick drives that tick, once the tick's joint states are in too; the
+  // simulator waits for the answer, so everything it published before is in the bag.
   if (!force && (!last_joints_ || last_joints_->header.stamp < odom_stamp_))
   {
     return;
   }
   last_tick_ = odom_stamp_;
-  const int64_t ticks = static_cast<int64_t>(std::llround((odom_stamp_ - start_).toSec() * control_rate_));
+  const int64_t ticks = ((odom_stamp_ - start_).toNSec() + period_ns_ / 2) / period_ns_;
   command(static_cast<double>(ticks) * profile_->options().control_period, odom_stamp_);
+}
+
+std::string ExciteDriver::startBlocker(const ros::Time& tick) const
+{
+  if (command_pub_.getNumSubscribers() < static_cast<uint32_t>(wait_for_subscribers_))
+  {
+    return std::to_string(command_pub_.getNumSubscribers()) + " of " + std::to_string(wait_for_subscribers_) +
+           " subscribers on " + command_pub_.getTopic();
+  }
+  if (joint_sub_.getNumPublishers() == 0)
+  {
+    return "a connection to " + joint_sub_.getTopic();  // joint_states goes only to connected subscribers
+  }
+  if (in_step_tick_ns_ < 0 || static_cast<int64_t>(tick.toNSec()) < in_step_tick_ns_)
+  {
+    return "the simulator to report " + command_pub_.getTopic() + " in step (its \"" +
+           diffbot_sim::kLockstepDiagnosticName + "\" diagnostic)";
+  }
+  return "";
+}
+
+void ExciteDriver::startAt(const ros::Time& tick)
+{
+  // The simulator waits for this node at every tick after the one it reported, and this tick is
+  // not before it: from here on every tick runs this node's command, the bag begins here.
+  record_from_ = tick;
+  start_ = tick + ros::Duration().fromNSec(period_ns_);
+  started_ = true;
+  centre_ = pose_;
+  recording_ = bag_.isOpen();
+  record(odom_sub_.getTopic(), last_odom_->header.stamp, *last_odom_);
+  if (last_joints_ && last_joints_->header.stamp == tick)
+  {
+    record(joint_sub_.getTopic(), last_joints_->header.stamp, *last_joints_);
+  }
+  ROS_INFO("excite_driver: the simulator is in step at %.3f s (sim time); the excitation starts at %.3f s",
+           tick.toSec(), start_.toSec());
 }
 
 void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
@@ -277,50 +347,14 @@ void ExciteDriver::watchTimer(const ros::WallTimerEvent& /*event*/)
   {
     return;
   }
-  std::string waiting;
-  if (command_pub_.getNumSubscribers() < static_cast<uint32_t>(wait_for_subscribers_))
+  const std::string waiting = !have_odom_ || !isControlTick(odom_stamp_) ?
+                                  "odometry stamped at a control tick on " + odom_sub_.getTopic() :
+                                  startBlocker(odom_stamp_);
+  if (!waiting.empty() && waiting != waiting_for_)
   {
-    waiting = std::to_string(command_pub_.getNumSubscribers()) + " of " + std::to_string(wait_for_subscribers_) +
-              " subscribers on " + command_pub_.getTopic();
+    ROS_INFO("excite_driver: waiting for %s", waiting.c_str());
+    waiting_for_ = waiting;
   }
-  else if (joint_sub_.getNumPublishers() == 0)
-  {
-    // The simulator publishes joint_states only to connected subscribers.
-    waiting = "a connection to " + joint_sub_.getTopic();
-  }
-  else if (!have_odom_ || !isControlTick(odom_stamp_))
-  {
-    waiting = "odometry stamped at a control tick on " + odom_sub_.getTopic();
-  }
-  else if ((now - odom_wall_).toSec() < settle_time_)
-  {
-    waiting = "the simulator to wait at a tick";
-  }
-  if (!waiting.empty())
-  {
-    if (waiting != waiting_for_)
-    {
-      ROS_INFO("excite_driver: waiting for %s", waiting.c_str());
-      waiting_for_ = waiting;
-    }
-    return;
-  }
-  // The simulator stands at the tick of the latest odometry, waiting for this node's command. It
-  // gets zero, and the profile starts at the next tick: what the simulator publishes from now on
-  // (joint_states too, which is not latched) goes to a recorder that is connected by now.
-  started_ = true;
-  start_ = odom_stamp_ + ros::Duration(profile_->options().control_period);
-  centre_ = pose_;
-  last_tick_ = odom_stamp_;
-  recording_ = bag_.isOpen();
-  record(odom_sub_.getTopic(), last_odom_->header.stamp, *last_odom_);
-  if (last_joints_ && last_joints_->header.stamp == odom_stamp_)
-  {
-    record(joint_sub_.getTopic(), last_joints_->header.stamp, *last_joints_);
-  }
-  ROS_INFO("excite_driver: the simulator waits at %.3f s (sim time); the excitation starts at %.3f s",
-           odom_stamp_.toSec(), start_.toSec());
-  publish({}, odom_stamp_);
 }
 
 void ExciteDriver::pacedTick(const ros::TimerEvent& /*event*/)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <diffbot_msgs/planar.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -40,10 +41,13 @@ constexpr const char* kActiveBagSuffix = ".active";
  *
  * ~lockstep true (with diffbot_sim in lockstep): answers each control tick with the profile's
  * wheel_cmd stamped with that tick once the tick's odom and joint_states have both arrived, as
- * fast as the simulator runs; since the simulator waits for the answer, nothing is lost. It starts
- * once the simulator waits for it (odometry stamped at a tick and none after it for ~settle_time
- * of wall time), joint_states is connected and ~wait_for_subscribers nodes take its commands: it
- * answers that tick with zero and the profile's t = 0 is the next tick.
+ * fast as the simulator runs; since the simulator waits for the answer, nothing is lost. Until the
+ * start it answers every tick at once with zero. It starts once the simulator's "lockstep"
+ * diagnostic reports its wheel_cmd in step at a tick D (from then on the simulator waits at every
+ * tick for this node), joint_states is connected and ~wait_for_subscribers nodes take its
+ * commands: the bag begins at the first tick it then answers (not before D), and the profile's
+ * t = 0 is the tick after it. (A pause in the odometry is no sign that the simulator waits: under load
+ * the odometry can lag the simulator by a backlog.)
  *
  * ~lockstep false (a real robot, or a simulator in real time): a timer at ~control_rate on the
  * node's clock publishes the profile at the time since the start on ~output (wheel_cmd stamped,
@@ -59,7 +63,7 @@ public:
   /**
    * \param nh the robot's namespace (odom, wheel_cmd, cmd_vel)
    * \param private_nh ~config, ~bag, ~lockstep, ~output, ~box, ~control_rate, ~speed_fraction,
-   *        ~odom_timeout, ~wait_for_subscribers, ~settle_time, ~drain_time
+   *        ~odom_timeout, ~wait_for_subscribers, ~drain_time
    * \throws std::invalid_argument with one line naming the key and value
    */
   ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
@@ -73,15 +77,22 @@ public:
 private:
   void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
   void jointCallback(const sensor_msgs::JointState::ConstPtr& msg);
-  /// Lockstep: answers the latest tick once its odometry and joint states are both in (or, with
-  /// force, without its joint states).
+  /// Lockstep: stores the tick at which the simulator first reports this node's wheel_cmd in step.
+  void diagnosticsCallback(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg);
+  /// Lockstep: answers the latest tick; before the start at once with zero, after it once its
+  /// odometry and joint states are both in (or, with force, without its joint states).
   void answerTick(bool force);
-  /// Writes a message into the bag while recording.
+  /// Lockstep: what the start at `tick` still waits for ("" when nothing).
+  std::string startBlocker(const ros::Time& tick) const;
+  /// Lockstep: the bag begins at `tick`, the profile one period later.
+  void startAt(const ros::Time& tick);
+  /// Writes a message into the bag while recording, if it is stamped at or after record_from_.
   template <class M>
   void record(const std::string& topic, const ros::Time& stamp, const M& msg);
   /// Closes the bag and drops its .active suffix.
   void closeBag();
-  /// Lockstep: starts when the simulator waits; both modes: SIGINT, the drain.
+  /// Lockstep: logs what the start waits for, forces a tick whose joint states do not come;
+  /// both modes: SIGINT, the drain.
   void watchTimer(const ros::WallTimerEvent& event);
   /// Paced: one control period.
   void pacedTick(const ros::TimerEvent& event);
@@ -102,16 +113,17 @@ private:
   double control_rate_ = 50.0;    ///< [Hz]
   double odom_timeout_ = 0.5;     ///< [s, node clock]
   int wait_for_subscribers_ = 1;  ///< nodes that must take the commands before the start [-]
-  double settle_time_ = 0.5;      ///< [s, wall]
   double drain_time_ = 0.5;       ///< [s, wall]
   int64_t period_ns_ = 20000000;  ///< control period [ns]
 
   ros::Publisher command_pub_;
   ros::Subscriber odom_sub_;
   ros::Subscriber joint_sub_;
+  ros::Subscriber diagnostics_sub_;
   std::string bag_path_;
   rosbag::Bag bag_;
   bool recording_ = false;
+  ros::Time record_from_;  ///< lockstep: the bag's first tick (the one before the profile's t = 0)
   nav_msgs::Odometry::ConstPtr last_odom_;          ///< latest odometry (recorded at the start)
   sensor_msgs::JointState::ConstPtr last_joints_;   ///< latest joint states (recorded at the start)
   ros::WallTimer watch_timer_;
@@ -122,6 +134,7 @@ private:
   ros::Time odom_stamp_;               ///< its stamp
   ros::Time odom_arrival_;             ///< its arrival on the node's clock (never before its stamp)
   ros::WallTime odom_wall_;            ///< its arrival in wall time
+  int64_t in_step_tick_ns_ = -1;       ///< lockstep: tick the simulator reported it in step at [ns]; -1 before
   bool started_ = false;
   ros::Time start_;                    ///< stamp of the profile's t = 0
   diffbot_msgs::planar::Pose2D centre_;  ///< pose at the start: the box's centre and axes

@@ -26,7 +26,6 @@ constexpr double kPollPeriod = 0.001;
 /// ms) a runner starved of CPU on a busy machine can fall seconds behind, and a queue of 1000 once
 /// lost the last half second of wheel commands of a goal.
 constexpr uint32_t kQueueSize = 50000;
-using diffbot_sim::kLockstepDiagnosticKey;
 /// Subscriber queue of /diagnostics (only the latest state matters) [messages].
 constexpr uint32_t kDiagnosticsQueue = 10;
 
@@ -202,17 +201,11 @@ bool ScenarioRunner::waitForInterfaces()
 
 void ScenarioRunner::diagnosticsCallback(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
 {
-  const std::string topic = nh_.resolveName("wheel_cmd");
-  for (const auto& status : msg->status)
+  const auto report = diffbot_sim::findLockstepReport(*msg, nh_.resolveName("wheel_cmd"));
+  if (report)
   {
-    for (const auto& value : status.values)
-    {
-      if (value.key == kLockstepDiagnosticKey && value.value == topic)
-      {
-        in_step_ = status.level == diagnostic_msgs::DiagnosticStatus::OK;
-        lockstep_status_ = status.message;
-      }
-    }
+    in_step_ = report->level == diagnostic_msgs::DiagnosticStatus::OK;
+    lockstep_status_ = report->message;
   }
 }
 

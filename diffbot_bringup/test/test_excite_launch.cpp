@@ -4,7 +4,8 @@
 // holds /wheel_cmd (every tick of the profile, exactly the profile's references, one control
 // period apart), /odom and /joint_states over the whole run without a gap, and the joint efforts
 // reached r F_max of both signs on both wheels: the run saturated the wheel loop. It prints the
-// wall time of the whole roslaunch (start-up included).
+// wall time of the whole roslaunch (start-up included). The bag begins at the driver's first tick,
+// and the simulator, which has no commander before the driver, ran at most at real time until then.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -118,14 +119,19 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
   {
     commands.push_back(*m.instantiate<diffbot_msgs::WheelVelocities>());
   }
-  // The first is the zero the driver answers the tick it found the simulator waiting at; the
-  // profile starts one period later.
+  // The first is the zero the driver answers the first tick the simulator waits at for it (the
+  // bag's first tick); the profile starts one period later.
   const long ticks = std::lround(profile.duration() / period);
   ASSERT_EQ(static_cast<std::size_t>(ticks + 2), commands.size());
   EXPECT_EQ(0.0, commands.front().right);
   EXPECT_EQ(0.0, commands.front().left);
+  const ros::Time first_tick = commands.front().header.stamp;
   commands.erase(commands.begin());
   const ros::Time start = commands.front().header.stamp;
+  EXPECT_NEAR(period, (start - first_tick).toSec(), kStampTolerance);
+  // In lockstep without a commander the simulator runs at most at real time: the driver found it
+  // at a simulated time below the wall time of the whole launch.
+  EXPECT_LT(first_tick.toSec(), wall) << "the simulator ran ahead of real time before the driver connected";
   int mismatches = 0;
   for (long k = 0; k <= ticks; ++k)
   {
@@ -151,6 +157,7 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
   std::map<std::string, std::vector<double>> stamps;
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{ "/odom", "/joint_states" })))
   {
+    EXPECT_GE(m.getTime(), first_tick) << m.getTopic() << ": recorded from before the bag's first tick";
     if (auto odom = m.instantiate<nav_msgs::Odometry>())
     {
       stamps["/odom"].push_back((odom->header.stamp - start).toSec());

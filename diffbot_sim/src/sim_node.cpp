@@ -23,6 +23,8 @@ constexpr double kLockstepPoll = 0.001; ///< longest block of one callback wait 
 /// While a lockstep wait lasts beyond lockstep_timeout, the diagnostics are published this often
 /// (simulated time stands still then, and the updater's own period is in simulated time) [s, wall].
 constexpr double kStallReportPeriod = 1.0;
+/// Lockstep while no robot has a commander: simulated s per wall s at most [-].
+constexpr double kUncommandedRealtimeFactor = 1.0;
 
 /// Reads the private keys of what each robot publishes and where it starts; failures go to `reader`.
 RobotOutputs readOutputs(ParamReader& reader)
@@ -245,6 +247,20 @@ int SimNode::runFollower()
   return 0;
 }
 
+double SimNode::pacing() const
+{
+  const double requested = settings().realtime_factor;
+  if (!settings().lockstep ||
+      std::any_of(robots_.begin(), robots_.end(), [](const auto& robot) { return robot->hasCommander(); }))
+  {
+    return requested;
+  }
+  // Lockstep without a commander yet (or any more): nothing to wait for, and as fast as possible
+  // would flood the nodes still starting with simulated minutes of odometry at rest (backlogs
+  // their start-up must then wade through). At most real time until a commander connects.
+  return requested > 0.0 ? std::min(requested, kUncommandedRealtimeFactor) : kUncommandedRealtimeFactor;
+}
+
 int SimNode::run()
 {
   if (!publish_clock_)
@@ -252,10 +268,10 @@ int SimNode::run()
     return runFollower();
   }
   const double period = 1.0 / settings().odom_rate;  // [s, sim]
-  const double realtime_factor = settings().realtime_factor;
   publish();  // t = 0: lets subscribers see the initial pose
   ros::WallTime wall_start = ros::WallTime::now();
   double sim_start = robots_.front()->simulator().time();
+  double realtime_factor = pacing();
   while (running())
   {
     queue_.callAvailable(ros::WallDuration(0.0));
@@ -264,9 +280,17 @@ int SimNode::run()
     {
       waitForLockstepCommands();
     }
+    const double sim_now = robots_.front()->simulator().time();
+    const double factor = pacing();
+    if (factor != realtime_factor)
+    {
+      // A new schedule from here (lockstep: the first commander came, or the last one went).
+      realtime_factor = factor;
+      wall_start = ros::WallTime::now();
+      sim_start = sim_now;
+    }
     if (realtime_factor > 0.0)
     {
-      const double sim_now = robots_.front()->simulator().time();
       const ros::WallTime due = wall_start + ros::WallDuration((sim_now - sim_start) / realtime_factor);
       ros::WallTime now = ros::WallTime::now();
       // Sleep in short slices that serve the callbacks, so commands and services are taken in time.

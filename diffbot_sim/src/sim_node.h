@@ -65,6 +65,10 @@ private:
   void waitForLockstepCommands();
   /// One period: physics and watchdog of every robot, publication, diagnostics.
   void simulatePeriod();
+
+  /// \brief The realtime_factor to pace the next period at [-] (0: as fast as possible): the
+  ///        parameter's, but at most 1 in lockstep while no robot has a commander.
+  double pacing() const;
   /// Follower mode (~publish_clock false): advances whenever another node's /clock has moved on.
   int runFollower();
   /// Simulated time as a ROS stamp: the follower's offset plus the simulators' own time.

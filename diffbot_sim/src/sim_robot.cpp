@@ -227,13 +227,19 @@ void SimRobot::lockstepDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
   status.add(kLockstepDiagnosticKey, wheelCommandTopic());
   status.add("publishers", publishers);
   status.add("tick [s]", lockstep_tick_.toSec());
+  status.add(kLockstepTickKey, static_cast<int64_t>(lockstep_tick_.toNSec()));
 }
 
 bool SimRobot::commandedFor(const ros::Time& tick) const
 {
   // Not "or no command yet": a simulator that ran free until the first command would run ahead of
   // a controller still starting, whose commands would then all be stale, and never wait at all.
-  return last_command_stamp_ >= tick || wheel_cmd_sub_.getNumPublishers() == 0;
+  return last_command_stamp_ >= tick || !hasCommander();
+}
+
+bool SimRobot::hasCommander() const
+{
+  return wheel_cmd_sub_.getNumPublishers() > 0;
 }
 
 void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped* tf)

@@ -88,6 +88,9 @@ public:
    */
   bool commandedFor(const ros::Time& tick) const;
 
+  /// \brief Lockstep: true while a node publishes wheel_cmd to this robot (the simulator waits for it).
+  bool hasCommander() const;
+
   /**
    * \brief Lockstep: the simulator now waits at `tick`. From here on a wheel_cmd stamped before it
    *        is stale (computed from older odometry, say by a controller working off a backlog) and
