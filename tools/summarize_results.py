@@ -65,14 +65,25 @@ def _case_state(case):
 FAILURE_TEXT_CHARS = 200  # of a failure's message shown on its FAILED line [characters]
 
 
+FAILURE_LOG_LINES = 5  # ERROR/FATAL lines of a failure's message (a node's log in it) shown below it [-]
+# Colour codes of a quoted ROS log; gtest's XML keeps them without the ESC, which XML cannot hold.
+_ANSI = re.compile(r'\x1b?\[[0-9;]*m')
+_LOG_PROBLEM = re.compile(r'\[ *(ERROR|FATAL)\]')
+
+
 def _failure_text(case):
-    """': <first line of the failure message>' (the file a build error names, say), or ''."""
+    """': <first line of the failure message>' (the file a build error names, say), or '', and below
+    it, indented, the first ERROR and FATAL log lines the message quotes (why a launch it ran
+    failed: CI shows this output, not the test log)."""
     element = case.find('failure')
     if element is None:
         element = case.find('error')
     text = (element.get('message') or element.text or '').strip() if element is not None else ''
-    first = text.splitlines()[0] if text else ''
-    return f': {first[:FAILURE_TEXT_CHARS]}' if first else ''
+    lines = _ANSI.sub('', text).splitlines()
+    first = lines[0] if lines else ''
+    problems = [line.strip() for line in lines[1:] if _LOG_PROBLEM.search(line)][:FAILURE_LOG_LINES]
+    return (f': {first[:FAILURE_TEXT_CHARS]}' if first else '') + ''.join(
+        f'\n    | {line[:FAILURE_TEXT_CHARS]}' for line in problems)
 
 
 def _parse(path):
