@@ -68,13 +68,14 @@ FAILURE_TEXT_CHARS = 200  # of a failure's message shown on its FAILED line [cha
 FAILURE_LOG_LINES = 5  # ERROR/FATAL lines of a failure's message (a node's log in it) shown below it [-]
 # Colour codes of a quoted ROS log; gtest's XML keeps them without the ESC, which XML cannot hold.
 _ANSI = re.compile(r'\x1b?\[[0-9;]*m')
-_LOG_PROBLEM = re.compile(r'\[ *(ERROR|FATAL)\]')
+# ROS log lines of level ERROR or FATAL, and roslaunch's report of a node that exited non-zero.
+_LOG_PROBLEM = re.compile(r'\[ *(ERROR|FATAL)\]|process has died \[')
 
 
 def _failure_text(case):
     """': <first line of the failure message>' (the file a build error names, say), or '', and below
-    it, indented, the first ERROR and FATAL log lines the message quotes (why a launch it ran
-    failed: CI shows this output, not the test log)."""
+    it, indented, the first ERROR and FATAL log lines and node deaths the message quotes (why a
+    launch it ran failed: CI shows this output, not the test log)."""
     element = case.find('failure')
     if element is None:
         element = case.find('error')

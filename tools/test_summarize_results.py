@@ -74,13 +74,15 @@ class SummaryTest(unittest.TestCase):
     def test_failure_shows_the_error_lines_of_a_quoted_log(self):
         # gtest's XML drops the ESC of a colour code and keeps the rest.
         log = ('src/t.cpp:199&#10;Value of: summary.ok&#10;[0m[ INFO] [1.0]: started[0m&#10;'
-               '[31m[FATAL] [2.0, 3.0]: scenario_runner: no odometry within 60 s[0m&#10;[ERROR] [4.0]: x&#10;done')
+               '[31m[FATAL] [2.0, 3.0]: scenario_runner: no odometry within 60 s[0m&#10;[ERROR] [4.0]: x&#10;'
+               'process has finished cleanly&#10;process has died [pid 7, exit code -11, cmd a]&#10;done')
         self.write('pkg/gtest-a.xml', GTEST_ONE_FAIL.replace('x != y', log))
         rc, lines = self.run_main()
         self.assertEqual(rc, 1)
         at = lines.index('FAILED: pkg/gtest-a.xml: S.b: src/t.cpp:199')
         self.assertEqual(lines[at + 1:at + 3], ['    | [FATAL] [2.0, 3.0]: scenario_runner: no odometry within 60 s',
                                                 '    | [ERROR] [4.0]: x'])
+        self.assertEqual(lines[at + 3], '    | process has died [pid 7, exit code -11, cmd a]')
         self.assertEqual(lines[-1], '1 passed, 1 failed, 0 skipped')
 
     def test_zero_case_suite_fails(self):
