@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -26,27 +27,57 @@ namespace diffbot_test
 /// Grace after a run's wall deadline between SIGTERM and SIGKILL of its roslaunch [s, wall].
 constexpr int kRunKillGrace = 10;
 
-/// A TCP port nobody listens on right now (the kernel's choice for port 0), or 0 on failure.
-inline int freePort()
+/// Lowest port freePort() picks [-] (above the well-known and most registered services' ports).
+constexpr int kLowestTestPort = 10000;
+/// Candidates freePort() tries below the ephemeral range before it takes the kernel's choice [-].
+constexpr int kPortCandidates = 200;
+
+/// True when a TCP socket can bind `port` on 127.0.0.1 now (0: any; `port` then holds the kernel's choice).
+inline bool canBind(int& port)
 {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0)
   {
-    return 0;
+    return false;
   }
   sockaddr_in address{};
   address.sin_family = AF_INET;
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  address.sin_port = 0;
+  address.sin_port = htons(static_cast<uint16_t>(port));
   socklen_t length = sizeof(address);
-  int port = 0;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0 &&
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0)
+  const bool bound = ::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof(address)) == 0 &&
+                     ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &length) == 0;
+  ::close(fd);
+  if (bound)
   {
     port = ntohs(address.sin_port);
   }
-  ::close(fd);
-  return port;
+  return bound;
+}
+
+/// A TCP port for a master of its own that nobody listens on right now, or 0 on failure. It is
+/// below the kernel's ephemeral range (ip_local_port_range), so that no outgoing connection of
+/// another node can take it between this call and the master's bind.
+inline int freePort()
+{
+  int ephemeral_low = 32768;  // Linux's default when the range cannot be read
+  std::ifstream("/proc/sys/net/ipv4/ip_local_port_range") >> ephemeral_low;
+  if (ephemeral_low > kLowestTestPort + 1)
+  {
+    std::random_device seed;
+    std::mt19937 random(seed());
+    std::uniform_int_distribution<int> pick(kLowestTestPort, ephemeral_low - 1);
+    for (int i = 0; i < kPortCandidates; ++i)
+    {
+      int port = pick(random);
+      if (canBind(port))
+      {
+        return port;
+      }
+    }
+  }
+  int port = 0;
+  return canBind(port) ? port : 0;
 }
 
 /// The whole content of a file ("" when it cannot be read).
