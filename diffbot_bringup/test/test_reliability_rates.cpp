@@ -37,11 +37,20 @@ public:
   {
     sub_ = nh.subscribe<Msg>(topic, 1000, [this](const typename Msg::ConstPtr& msg) {
       std::lock_guard<std::mutex> lock(mutex_);
+      ++received_;
       if (recording_)
       {
         stamps_.push_back(msg->header.stamp.toSec());
       }
     });
+  }
+  /// True once a publisher is connected and a message came through it. A latched topic (odom in
+  /// lockstep) hands a subscriber that connects while it publishes the same message twice (roscpp
+  /// enqueues the latched copy after the live one): recording starts only after the connection.
+  bool connected()
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return sub_.getNumPublishers() > 0 && received_ > 0;
   }
   void record(bool on)
   {
@@ -58,6 +67,7 @@ private:
   ros::Subscriber sub_;
   std::mutex mutex_;
   bool recording_ = false;
+  std::size_t received_ = 0;
   std::vector<double> stamps_;
 };
 
@@ -92,6 +102,9 @@ TEST(Rates, HeaderStampsAtTheConfiguredRates)
   Stamps<diffbot_msgs::WheelVelocities> wheels(nh, "wheel_cmd");
   diffbot_testing::Latest<diffbot_msgs::WheelVelocities> first(nh, "wheel_cmd");
   ASSERT_TRUE(first.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no wheel_cmd: controller not running";
+  ASSERT_TRUE(diffbot_testing::waitFor([&] { return odom.connected() && joints.connected() && wheels.connected(); },
+                                       diffbot_testing::kStartupTimeout))
+      << "odom, joint_states or wheel_cmd never came through a connection";
   odom.record(true);
   joints.record(true);
   wheels.record(true);
