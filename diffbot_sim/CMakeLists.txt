@@ -141,6 +141,8 @@ if(CATKIN_ENABLE_TESTING)
       IDENTIFY_EXE="$<TARGET_FILE:${PROJECT_NAME}_identify_tool>"
       VALIDATE_EXE="$<TARGET_FILE:${PROJECT_NAME}_validate_tool>")
   endif()
+  # The reader of the lockstep diagnostic (header-only; messages, no master).
+  catkin_add_gtest(test_diagnostic_names test/test_diagnostic_names.cpp test/test_main.cpp)
   # 1e5 simulated seconds of turning (about 30 s of CPU), a binary of its own.
   catkin_add_gtest(test_long_run test/test_long_run.cpp test/test_main.cpp)
   if(TARGET test_long_run)
