@@ -246,10 +246,10 @@ void ExciteDriver::jointCallback(const sensor_msgs::JointState::ConstPtr& msg)
 void ExciteDriver::diagnosticsCallback(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
 {
   const auto report = diffbot_sim::findLockstepReport(*msg, command_pub_.getTopic());
-  if (!started_ && in_step_tick_ns_ < 0 && report && report->level == diagnostic_msgs::DiagnosticStatus::OK &&
-      report->tick_ns >= 0)
+  if (report && report->level == diagnostic_msgs::DiagnosticStatus::OK && report->tick_ns >= 0)
   {
     in_step_tick_ns_ = report->tick_ns;
+    diagnostics_sub_.shutdown();  // the first report in step is all the start needs
   }
 }
 

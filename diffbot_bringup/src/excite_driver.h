@@ -77,7 +77,8 @@ public:
 private:
   void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
   void jointCallback(const sensor_msgs::JointState::ConstPtr& msg);
-  /// Lockstep: stores the tick at which the simulator first reports this node's wheel_cmd in step.
+  /// Lockstep: stores the tick at which the simulator first reports this node's wheel_cmd in step,
+  /// then unsubscribes.
   void diagnosticsCallback(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg);
   /// Lockstep: answers the latest tick; before the start at once with zero, after it once its
   /// odometry and joint states are both in (or, with force, without its joint states).

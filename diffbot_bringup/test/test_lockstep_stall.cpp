@@ -47,7 +47,6 @@ constexpr double kStallIntoGoal = 1.0;
 constexpr double kSettleTime = 0.5;
 constexpr size_t kFourPointGoals = 4;  ///< goals of four_points.yaml [-]
 constexpr size_t kReachedColumn = 4;   ///< column of summary.csv that says whether the goal was reached
-using diffbot_sim::kLockstepDiagnosticKey;
 
 /// The process id of a ROS node (its XML-RPC getPid), or 0 while it is not registered.
 int nodePid(const std::string& node)
@@ -132,16 +131,10 @@ protected:
 
   void diagnosticsCallback(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
   {
-    for (const auto& status : msg->status)
+    const auto report = diffbot_sim::findLockstepReport(*msg, wheel_cmd_topic_);
+    if (stopped_ && report && report->level == diagnostic_msgs::DiagnosticStatus::ERROR)
     {
-      for (const auto& value : status.values)
-      {
-        if (value.key == kLockstepDiagnosticKey && value.value == wheel_cmd_topic_ && stopped_ &&
-            status.level == diagnostic_msgs::DiagnosticStatus::ERROR)
-        {
-          stall_reported_ = true;
-        }
-      }
+      stall_reported_ = true;
     }
   }
 

@@ -44,13 +44,13 @@ public:
       }
     });
   }
-  /// True once a publisher is connected and a message came through it. A latched topic (odom in
-  /// lockstep) hands a subscriber that connects while it publishes the same message twice (roscpp
-  /// enqueues the latched copy after the live one): recording starts only after the connection.
+  /// True once a message came through the connection. A latched topic (odom in lockstep) hands a
+  /// subscriber that connects while it publishes the same message twice (roscpp enqueues the
+  /// latched copy after the live one), both first: recording starts after the first message.
   bool connected()
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    return sub_.getNumPublishers() > 0 && received_ > 0;
+    return received_ > 0;
   }
   void record(bool on)
   {
