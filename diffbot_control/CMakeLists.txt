@@ -55,6 +55,7 @@ add_library(${PROJECT_NAME}_core
   src/controller_core.cpp
   src/controller_params.cpp
   src/posture_law.cpp
+  src/progress_monitor.cpp
 )
 add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 
@@ -112,6 +113,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_controller_core test/test_controller_core.cpp)
   target_link_libraries(test_controller_core ${PROJECT_NAME}_core)
 
+  # The patience: progress judged by the law's Lyapunov function (no ROS).
+  catkin_add_gtest(test_progress_monitor test/test_progress_monitor.cpp)
+  target_link_libraries(test_progress_monitor ${PROJECT_NAME}_core)
+
   # The defaults in code (PostureGains, ControllerParams, the .cfg) against the YAML files.
   catkin_add_gtest(test_defaults test/test_defaults.cpp)
   target_link_libraries(test_defaults ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
@@ -153,6 +158,11 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_posture_controller_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(test_posture_controller_node posture_controller_node ${catkin_EXPORTED_TARGETS})
+
+  # A goal never waits for a robot that is not there, nor runs for ever (odom_timeout, patience).
+  add_rostest_gtest(test_goal_safety test/goal_safety.test test/test_goal_safety.cpp)
+  target_link_libraries(test_goal_safety ${catkin_LIBRARIES})
+  add_dependencies(test_goal_safety posture_controller_node ${catkin_EXPORTED_TARGETS})
 
   # The node in lockstep against a fake lockstep simulator whose clock jumps back by 100 s.
   add_rostest_gtest(test_posture_controller_lockstep test/posture_controller_lockstep.test

@@ -5,7 +5,8 @@ Robot i (namespace <prefix><i>, relative to this node's namespace) gets goal i m
 scenario YAML (four_points.yaml by default: A, B, C, D) through its go_to_pose action, spoken on
 the action's plain topics (go_to_pose/goal, go_to_pose/result), so that a hundred robots cost one
 publisher and one subscriber each and no status traffic. Every robot starts at the origin of its own
-odom frame, where the goals are expressed.
+odom frame, where the goals are expressed. The goals go out once every controller has reported a
+state with odometry (it refuses a goal before: it keeps no goal for a robot that is not there).
 
 Private parameters:
   ~robots        number of robots (required, >= 1)
@@ -27,7 +28,7 @@ import time
 
 import rospy
 import yaml
-from diffbot_msgs.msg import GoToPoseActionGoal, GoToPoseActionResult
+from diffbot_msgs.msg import ControllerState, GoToPoseActionGoal, GoToPoseActionResult
 
 CONNECT_POLL = 0.05  # period of the checks for connections and results [s, wall]
 DEFAULT_TIMEOUT = 120.0  # [s, wall]
@@ -46,6 +47,10 @@ class FleetGoals:
                           for name in self.names]
         self.result_subs = [rospy.Subscriber(f'{name}/go_to_pose/result', GoToPoseActionResult,
                                              self.on_result, callback_args=name) for name in self.names]
+        # Until each controller has odometry; each subscription ends at its first such state.
+        self.with_odometry = set()
+        self.state_subs = {name: rospy.Subscriber(f'{name}/controller_state', ControllerState, self.on_state,
+                                                  callback_args=name, queue_size=1) for name in self.names}
 
     def goal_id(self, name):
         return f'fleet_goals/{name}'
@@ -54,6 +59,20 @@ class FleetGoals:
         if msg.status.goal_id.id == self.goal_id(name):
             with self.lock:
                 self.results.setdefault(name, msg.result)
+
+    def on_state(self, msg, name):
+        if msg.status == ControllerState.ODOM_TIMEOUT:
+            return
+        with self.lock:
+            self.with_odometry.add(name)
+            sub = self.state_subs.pop(name, None)
+        if sub is not None:
+            sub.unregister()
+
+    def ready(self):
+        """Every controller has reported a state with odometry."""
+        with self.lock:
+            return len(self.with_odometry) == len(self.names)
 
     def connected(self):
         return all(p.get_num_connections() > 0 for p in self.goal_pubs) and \
@@ -120,6 +139,10 @@ def main():
 
     if not until(fleet.connected) or not until(lambda: not rospy.Time.now().is_zero()):
         rospy.logerr(f'fleet_goals: the {robots} controllers did not all connect within {timeout} s (wall)')
+        return 1
+    if not until(fleet.ready):
+        rospy.logerr(f'fleet_goals: {robots - len(fleet.with_odometry)} of the {robots} controllers had no '
+                     f'odometry within {timeout} s (wall)')
         return 1
     start_sim, start_wall = rospy.Time.now(), time.monotonic()
     fleet.send()

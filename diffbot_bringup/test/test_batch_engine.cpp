@@ -88,7 +88,7 @@ TEST(BatchEngine, configErrorsNameTheKey)
                                 "com_offset: -0.02\nwheel_loop_gain: 2.0\nmax_traction_force: 1.5\n"
                                 "physics_rate: 1000.0\nodom_rate: 100.0\ncommand_timeout: 0.5\nK1: 2.0\nK2: 6.0\n"
                                 "K3: 2.0\ncontrol_rate: 50.0\nxy_tolerance: 0.005\nyaw_tolerance: 0.02\n"
-                                "stopping_time: 0.05\nmax_wheel_speed: 6.0\nodom_timeout: 0.5\n";
+                                "stopping_time: 0.05\nmax_wheel_speed: 6.0\nodom_timeout: 0.5\npatience: 5.0\n";
   EXPECT_EQ(parseEngineConfig({ robot_and_gains }, config), "");
   // A later document replaces a key, as a second YAML loaded into the namespace does.
   const std::string error = parseEngineConfig({ robot_and_gains, "K2: fast" }, config);

@@ -88,7 +88,7 @@ protected:
       }
     });
     ASSERT_TRUE(odom_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no odom from diffbot_sim";
-    ASSERT_TRUE(state_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no controller_state";
+    ASSERT_TRUE(diffbot_testing::waitForControllerOdometry(state_)) << "no controller_state with odometry";
     ASSERT_TRUE(waitFor([&] { return goal_pub_.getNumSubscribers() > 0 && cmd_vel_sub_.getNumPublishers() > 0 &&
                                      goals_.connected(); },
                         kWallTimeout))

@@ -72,7 +72,7 @@ protected:
     ASSERT_TRUE(nh_.getParam("yaw_tolerance", yaw_tolerance_));
     goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("goal", 10);
     ASSERT_TRUE(odom_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no odom from diffbot_sim";
-    ASSERT_TRUE(state_.waitForCount(1, diffbot_testing::kStartupTimeout)) << "no controller_state";
+    ASSERT_TRUE(diffbot_testing::waitForControllerOdometry(state_)) << "no controller_state with odometry";
     ASSERT_TRUE(waitFor([&] { return goal_pub_.getNumSubscribers() > 0; }, kWallTimeout));
     // Sim time is valid now (odometry arrived): the action clients can be built.
     main_client_ = std::make_unique<GoToPoseClient>("go_to_pose", false);

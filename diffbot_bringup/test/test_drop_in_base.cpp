@@ -12,6 +12,7 @@
 
 #include <actionlib/client/simple_action_client.h>
 #include <actionlib_msgs/GoalID.h>
+#include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/WheelVelocities.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -109,6 +110,7 @@ protected:
     ASSERT_TRUE(waitFor([&] { return at(0.0, 0.0, 0.0); }, kWallTimeout)) << "reset did not bring the robot home";
     ASSERT_TRUE(waitFor([&] { return !diagnostics_.reports().empty(); }, kWallTimeout))
         << "no 'wheel command' diagnostic from the simulator";
+    ASSERT_TRUE(diffbot_testing::waitForControllerOdometry(state_)) << "the controller has no odometry";
   }
 
   /// True when the latest odometry shows (x, y, yaw) at rest.
@@ -204,6 +206,7 @@ protected:
   ros::ServiceClient reset_;
   Latest<nav_msgs::Odometry> odom_{ nh_, "odom" };
   Latest<diffbot_msgs::WheelVelocities> wheel_cmd_{ nh_, "wheel_cmd" };
+  Latest<diffbot_msgs::ControllerState> state_{ nh_, "controller_state" };
   GoalWatch goals_{ nh_, "go_to_pose" };
   const std::string sim_name_ = nh_.getNamespace() + "/diffbot_sim";
   LogWatch sim_log_{ nh_, sim_name_ };

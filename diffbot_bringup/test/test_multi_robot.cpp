@@ -2,6 +2,7 @@
 // topics and TF trees stay apart.
 
 #include <actionlib/client/simple_action_client.h>
+#include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/GoToPoseAction.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
@@ -43,6 +44,7 @@ TEST(MultiRobot, TwoNamespacedRobotsReachDifferentGoalsAtOnce)
   const Robot robots[] = { { "robot1", -0.1, 0.1 }, { "robot2", 0.1, -0.1 } };  // the paper's A and C
 
   std::unique_ptr<Latest<nav_msgs::Odometry>> odom[2];
+  std::unique_ptr<Latest<diffbot_msgs::ControllerState>> states[2];
   std::unique_ptr<Client> clients[2];
   // Poses carried by each robot's own TF topic.
   double tf_x[2] = { NAN, NAN };
@@ -50,6 +52,7 @@ TEST(MultiRobot, TwoNamespacedRobotsReachDifferentGoalsAtOnce)
   for (int i = 0; i < 2; ++i)
   {
     odom[i] = std::make_unique<Latest<nav_msgs::Odometry>>(nh, robots[i].ns + "/odom");
+    states[i] = std::make_unique<Latest<diffbot_msgs::ControllerState>>(nh, robots[i].ns + "/controller_state");
     clients[i] = std::make_unique<Client>(nh, robots[i].ns + "/go_to_pose", false);
     tf_subs[i] = nh.subscribe<tf2_msgs::TFMessage>(robots[i].ns + "/tf", 100, [&tf_x, i](const tf2_msgs::TFMessage::ConstPtr& msg) {
       for (const auto& t : msg->transforms)
@@ -65,6 +68,7 @@ TEST(MultiRobot, TwoNamespacedRobotsReachDifferentGoalsAtOnce)
   {
     ASSERT_TRUE(waitFor([&] { return clients[i]->isServerConnected(); }, kServerTimeout)) << robots[i].ns;
     ASSERT_TRUE(odom[i]->waitForCount(1)) << robots[i].ns;
+    ASSERT_TRUE(diffbot_testing::waitForControllerOdometry(*states[i])) << robots[i].ns;  // it takes goals
   }
   for (int i = 0; i < 2; ++i)
   {

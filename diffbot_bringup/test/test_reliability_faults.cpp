@@ -53,6 +53,7 @@ protected:
     ASSERT_TRUE(nh_.getParam("control_rate", control_rate_));
     goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("goal", kBurstGoals);
     ASSERT_TRUE(odom_.waitForCount(1));
+    ASSERT_TRUE(diffbot_testing::waitForControllerOdometry(state_)) << "the controller has no odometry";
     ASSERT_TRUE(waitFor([&] { return goal_pub_.getNumSubscribers() > 0; }, kWallTimeout));
     ros::ServiceClient reset = nh_.serviceClient<std_srvs::Empty>("reset");
     ASSERT_TRUE(reset.waitForExistence(ros::Duration(kWallTimeout)));
@@ -164,6 +165,7 @@ TEST_F(Faults, KilledControllerStopsTheRobotAndItsRespawnTakesTheNextGoal)
   // The respawned controller (a new process: state messages again) takes the next goal.
   const size_t before = state_.count();
   ASSERT_TRUE(waitFor([&] { return state_.count() > before + 10; }, kWallTimeout)) << "controller not respawned";
+  ASSERT_TRUE(diffbot_testing::waitForControllerOdometry(state_)) << "the respawned controller has no odometry";
   ASSERT_TRUE(waitFor([&] { return goal_pub_.getNumSubscribers() > 0; }, kWallTimeout));
   const auto at = odom_.get()->pose.pose.position;
   goal_pub_.publish(pose(at.x - 0.1, at.y + 0.1));

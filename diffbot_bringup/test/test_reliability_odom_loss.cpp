@@ -2,7 +2,8 @@
 // simulator. It publishes /clock and the odometry of a robot at rest at the origin, sends a goal
 // ahead (so the controller commands non-zero wheel speeds), then stops the odometry while the clock
 // runs on, and checks the diagnostics on /diagnostics (ERROR), controller_state (ODOM_TIMEOUT) and
-// wheel_cmd (zero, finite); then resumes the odometry and checks that the controller recovers.
+// wheel_cmd (zero, finite); then resumes the odometry and checks that the controller recovers
+// without resuming the goal the loss ended, and drives the next one.
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <diffbot_msgs/ControllerState.h>
@@ -176,9 +177,11 @@ TEST_F(OdomLoss, ErrorWhileOdometryStopsAndRecoveryWhenItReturns)
     EXPECT_NE(diagnostic_.message.find("no odometry"), std::string::npos) << diagnostic_.message;
   }
 
-  // Odometry at rest and a goal ahead: ACTIVE, non-zero commands, diagnostics OK.
+  // Odometry at rest and, once the controller has it (it refuses goals before), a goal ahead:
+  // ACTIVE, non-zero commands, diagnostics OK.
   world_.setOdometry(true);
   const ros::Time odom_start = world_.time();
+  ASSERT_TRUE(run([&] { return stateIsNot(ControllerState::ODOM_TIMEOUT, odom_start); })) << "odometry not seen";
   goal_pub_.publish(diffbot_testing::makeGoal(kGoalX, 0.0));
   ASSERT_TRUE(run([&] { return stateIs(ControllerState::ACTIVE, odom_start); })) << "the goal was not driven";
   const ros::Time active = world_.time();
@@ -200,7 +203,7 @@ TEST_F(OdomLoss, ErrorWhileOdometryStopsAndRecoveryWhenItReturns)
   }
   EXPECT_GE((timed_out - stop).toSec(), odom_timeout_) << "ODOM_TIMEOUT before odom_timeout";
 
-  // Odometry resumes: recovery by itself.
+  // Odometry resumes: recovery by itself, without the goal the loss aborted.
   world_.setOdometry(true);
   const ros::Time resume = world_.time();
   ASSERT_TRUE(run([&] { return stateIsNot(ControllerState::ODOM_TIMEOUT, resume); }))
@@ -208,7 +211,12 @@ TEST_F(OdomLoss, ErrorWhileOdometryStopsAndRecoveryWhenItReturns)
   const ros::Time recovered = world_.time();
   ASSERT_TRUE(run([&] { return diagnosticIsNot(DiagnosticStatus::ERROR, recovered); }))
       << "diagnostics stayed ERROR after odometry returned";
-  ASSERT_TRUE(run([&] { return drivingAfter(resume); })) << "the controller did not drive again";
+  EXPECT_TRUE(stateIs(ControllerState::IDLE, recovered)) << "the aborted goal was resumed";
+  EXPECT_FALSE(drivingAfter(resume)) << "the controller drove to the aborted goal";
+  // The next goal is driven.
+  const ros::Time next_goal = world_.time();
+  goal_pub_.publish(diffbot_testing::makeGoal(kGoalX, 0.0));
+  ASSERT_TRUE(run([&] { return drivingAfter(next_goal); })) << "the controller did not drive the next goal";
 
   // Every wheel_cmd from odom_timeout (plus one control period) after the stop until the resume:
   // zero and finite.
@@ -237,11 +245,12 @@ TEST_F(OdomLoss, ClockJumpingBackResumesControlWithinTwoPeriods)
   constexpr double kAfterJump = 100.0;   ///< where the clock jumps back to [s, sim]
   const double control_period = 1.0 / control_rate_;
 
-  // Driving on a timeline at 200 s.
+  // Driving on a timeline at 200 s, once the controller has its odometry (it refuses goals before).
   world_.setTimeNs(nsFromSeconds(kBeforeJump));
   world_.setOdometry(true);
-  goal_pub_.publish(diffbot_testing::makeGoal(kGoalX, 0.0));
   const ros::Time start = world_.time();
+  ASSERT_TRUE(run([&] { return stateIsNot(ControllerState::ODOM_TIMEOUT, start); })) << "odometry not seen";
+  goal_pub_.publish(diffbot_testing::makeGoal(kGoalX, 0.0));
   ASSERT_TRUE(run([&] { return stateIs(ControllerState::ACTIVE, start) && drivingAfter(start); }))
       << "the goal was not driven before the jump";
 

@@ -18,4 +18,8 @@ yaw_tolerance: 0.02          # ... and |goal yaw - yaw| below this [rad]
 # constant at 2.5 m/s^2 from the final speeds of a goal (diffbot.yaml's robot); a real base with a
 # slower velocity loop wants more (turtlebot3_burger.yaml).
 stopping_time: 0.05
-odom_timeout: 0.5            # controller commands zero when odometry is older than this [s]
+odom_timeout: 0.5            # a goal with older odometry is aborted, the command zero [s]
+# A goal whose Lyapunov function V = (rho^2 + alpha^2 + K3 delta^2) / 2 has not fallen by 1 % below
+# its lowest value for this long is aborted (a blocked robot, a base that ignores its commands), as
+# move_base's controller_patience [s].
+patience: 5.0

@@ -36,7 +36,11 @@ double nsToSeconds(int64_t ns)
 }
 
 ControllerCore::ControllerCore(const ControllerParams& params, std::string odom_topic)
-  : params_(params), law_(params.gains), odom_topic_(std::move(odom_topic)), grid_{ params.controlPeriodNs() }
+  : params_(params)
+  , law_(params.gains)
+  , odom_topic_(std::move(odom_topic))
+  , grid_{ params.controlPeriodNs() }
+  , progress_(params.patience)
 {
 }
 
@@ -76,6 +80,7 @@ OdometryUpdate ControllerCore::addOdometry(const OdometrySample& sample)
     update.log.push_back({ LogLevel::kWarn, "time jumped back from " + secondsText(odom_stamp_ns_) + " s to " +
                                                 secondsText(sample.stamp_ns) + " s: restarting the control ticks" });
     last_tick_ns_ = 0;
+    progress_.restart();  // the time since the latest progress is measured on the new timeline
   }
   odom_stamp_ns_ = sample.stamp_ns;
   have_odom_ = true;
@@ -91,7 +96,32 @@ std::optional<GoalEnd> ControllerCore::setGoal(GoalId id, const Pose2D& goal, in
     preempted = endOf(*active_, GoalOutcome::kCanceled, "preempted by a new goal", now_ns);
   }
   active_ = ActiveGoal{ id, goal, -1, false };
+  progress_.restart();
   return preempted;
+}
+
+std::optional<std::string> ControllerCore::goalRefusal(int64_t now_ns) const
+{
+  if (!have_odom_)
+  {
+    return "no odometry on " + odom_topic_ + " yet: a goal is not kept for a robot that is not there (is the base running?)";
+  }
+  const double odom_age = nsToSeconds(now_ns - odom_received_ns_);
+  if (odom_age > params_.odom_timeout)
+  {
+    std::ostringstream text;
+    text << "odometry on " << odom_topic_ << " is " << odom_age << " s old (odom_timeout " << params_.odom_timeout
+         << " s): a goal is not kept for a robot that is not there";
+    return text.str();
+  }
+  return std::nullopt;
+}
+
+void ControllerCore::abortActive(TickResult& result, std::string text, int64_t now_ns)
+{
+  result.ended.push_back(endOf(*active_, GoalOutcome::kAborted, std::move(text), now_ns));
+  active_.reset();
+  result.has_goal = false;
 }
 
 std::optional<GoalEnd> ControllerCore::cancel(GoalId id, int64_t now_ns)
@@ -173,32 +203,43 @@ TickResult ControllerCore::tick(int64_t now_ns)
     result.goal_start_ns = active_->start_ns;
   }
 
+  const bool driving_goal = active_ && !active_->reached;
   if (!have_odom_)
   {
     result.status = ControlStatus::kOdomTimeout;  // nothing is commanded before the first odometry
     result.message = "waiting for the first odometry on " + odom_topic_;
+    if (driving_goal)
+    {
+      abortActive(result, "no odometry on " + odom_topic_ + " yet", now_ns);  // setGoal() without goalRefusal()
+    }
     return keep(std::move(result));
   }
 
   const double odom_age = nsToSeconds(now_ns - odom_received_ns_);
   if (odom_age > params_.odom_timeout)
   {
-    std::ostringstream text;
-    text << "odometry on " << odom_topic_ << " is " << odom_age << " s old (odom_timeout " << params_.odom_timeout
-         << " s): commanding zero until it returns";
-    if (!odom_stale_)
+    std::ostringstream age;
+    age << "odometry on " << odom_topic_ << " is " << odom_age << " s old (odom_timeout " << params_.odom_timeout
+        << " s)";
+    const std::string text = age.str() + ": commanding zero until it returns";
+    if (driving_goal)
     {
-      result.log.push_back({ LogLevel::kWarn, text.str() });
-      odom_stale_ = true;
+      // The goal's end is the one warning: its text says why (the owner logs ends that abort).
+      abortActive(result, age.str() + ": the goal is not resumed when odometry returns", now_ns);
     }
+    else if (!odom_stale_)
+    {
+      result.log.push_back({ LogLevel::kWarn, text });
+    }
+    odom_stale_ = true;
     result.status = ControlStatus::kOdomTimeout;
-    result.message = text.str();
+    result.message = text;
     decideCommand(result, {}, false);  // one zero, then quiet until the odometry returns
     return keep(std::move(result));
   }
   if (odom_stale_)
   {
-    result.log.push_back({ LogLevel::kInfo, "odometry on " + odom_topic_ + " is back: control resumes" });
+    result.log.push_back({ LogLevel::kInfo, "odometry on " + odom_topic_ + " is back" });
     odom_stale_ = false;
   }
 
@@ -222,6 +263,20 @@ TickResult ControllerCore::tick(int64_t now_ns)
   {
     result.status = ControlStatus::kReached;
     result.message = "goal reached: holding";
+    decideCommand(result, {}, false);
+    return keep(std::move(result));
+  }
+
+  if (!progress_.observe(law_.lyapunov(result.errors), now_ns))
+  {
+    std::ostringstream text;
+    text << "no progress for " << progress_.sinceProgress() << " s (patience " << progress_.patience()
+         << " s): rho " << result.errors.rho << " m, yaw error " << result.errors.yaw_error
+         << " rad; is the robot blocked, or its base not taking commands?";
+    abortActive(result, text.str(), now_ns);
+    result.has_errors = false;
+    result.status = ControlStatus::kIdle;
+    result.message = "no goal";
     decideCommand(result, {}, false);
     return keep(std::move(result));
   }
@@ -269,7 +324,12 @@ std::optional<TickResult> ControllerCore::lockstepClockTick(int64_t now_ns)
   result.status = ControlStatus::kOdomTimeout;
   result.message = text;
   result.robot = robot_;
-  if (!odom_stale_ && have_odom_)
+  if (active_ && !active_->reached)
+  {
+    abortActive(result, text + "; the goal is not resumed when it comes", now_ns);  // its end is the one warning
+    odom_stale_ = have_odom_;
+  }
+  else if (!odom_stale_ && have_odom_)
   {
     result.log.push_back({ LogLevel::kWarn, text });
     odom_stale_ = true;

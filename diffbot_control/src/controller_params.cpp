@@ -20,6 +20,7 @@ std::string ControllerParams::validate(const std::string& key_prefix) const
     { "stopping_time", stopping_time },
     { "max_wheel_speed", limits.max_wheel_speed },
     { "odom_timeout", odom_timeout },
+    { "patience", patience },
     { "wheel_radius", wheel_radius },
     { "wheel_separation", wheel_separation },
   };

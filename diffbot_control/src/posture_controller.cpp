@@ -383,8 +383,15 @@ void PostureController::resolvePendingGoal()
 
 void PostureController::activate(ActionGoal goal, const Pose2D& pose_in_odom)
 {
+  const int64_t now_ns = toNs(ros::Time::now());
+  if (const std::optional<std::string> refusal = core_.goalRefusal(now_ns))
+  {
+    ROS_WARN("refused %s: %s", goal.source().c_str(), refusal->c_str());
+    goal.refuse(*refusal);
+    return;
+  }
   const GoalId id = next_goal_id_++;
-  const std::optional<GoalEnd> preempted = core_.setGoal(id, pose_in_odom, toNs(ros::Time::now()));
+  const std::optional<GoalEnd> preempted = core_.setGoal(id, pose_in_odom, now_ns);
   if (preempted && active_)
   {
     ROS_INFO("%s preempted by %s", active_->goal.source().c_str(), goal.source().c_str());
@@ -470,11 +477,23 @@ void PostureController::publishResult(const TickResult& result)
   const ros::Time stamp = fromNs(result.stamp_ns);
   for (const GoalEnd& end : result.ended)
   {
-    if (active_ && active_->id == end.id)
+    if (!active_ || active_->id != end.id)
+    {
+      continue;
+    }
+    if (end.outcome == GoalOutcome::kSucceeded)
     {
       ROS_INFO("%s reached after %.3f s: position error %.4f m, yaw error %.4f rad", active_->goal.source().c_str(),
                end.elapsed, end.position_error, end.yaw_error);
-      active_->goal.end(end);
+    }
+    else
+    {
+      ROS_WARN("%s aborted: %s", active_->goal.source().c_str(), end.text.c_str());
+    }
+    active_->goal.end(end);
+    if (end.outcome != GoalOutcome::kSucceeded)
+    {
+      active_.reset();  // the core has no goal after an abort
     }
   }
   if (result.send_command)

@@ -108,6 +108,7 @@ inline ShippedConfig loadShippedConfig()
                                                            { "yaw_tolerance", &c.yaw_tolerance },
                                                            { "stopping_time", &c.stopping_time },
                                                            { "odom_timeout", &c.odom_timeout },
+                                                           { "patience", &c.patience },
                                                        });
   if (config.error.empty())
   {

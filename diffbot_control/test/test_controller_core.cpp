@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "diffbot_control/controller_core.h"
 
@@ -235,7 +236,7 @@ TEST_F(ControllerCoreTest, CancelEndsTheDrivenGoalWithOneZeroThenQuiet)
   EXPECT_FALSE(core_.cancel(4, tickNs(3))) << "canceled once";
 }
 
-TEST_F(ControllerCoreTest, StaleOdometryCommandsOneZeroWarnsOnceAndControlRecovers)
+TEST_F(ControllerCoreTest, StaleOdometryAbortsTheGoalWithOneWarningAndOdometryThatReturnsDoesNotResumeIt)
 {
   robot_.step(tickNs(0));
   core_.setGoal(1, { -0.1, -0.1, 0.0 }, tickNs(0));
@@ -245,11 +246,13 @@ TEST_F(ControllerCoreTest, StaleOdometryCommandsOneZeroWarnsOnceAndControlRecove
   int stale_at = -1;
   int warnings = 0;
   int commands = 0;
+  std::vector<GoalEnd> ended;
   std::string last_message;
   for (int k = 2; k < 2 + 3 * timeout_ticks; ++k)
   {
     const TickResult result = core_.tick(tickNs(k));
     last_message = result.message;
+    ended.insert(ended.end(), result.ended.begin(), result.ended.end());
     if (result.status != ControlStatus::kOdomTimeout)
     {
       EXPECT_EQ(result.status, ControlStatus::kActive);
@@ -261,24 +264,148 @@ TEST_F(ControllerCoreTest, StaleOdometryCommandsOneZeroWarnsOnceAndControlRecove
       EXPECT_NE(result.message.find("s old (odom_timeout 0.5 s): commanding zero until it returns"), std::string::npos)
           << result.message;
       EXPECT_EQ(result.command.body.v, 0.0);
+      EXPECT_FALSE(result.has_goal) << "the goal ends at this tick";
     }
     warnings += static_cast<int>(result.log.size());
     commands += result.send_command ? 1 : 0;
   }
   EXPECT_EQ(stale_at, 1 + timeout_ticks + 1) << "stale once older than odom_timeout";
-  EXPECT_EQ(warnings, 1);
+  EXPECT_EQ(warnings, 0) << "the goal's end is the one warning, logged by the owner";
   EXPECT_EQ(commands, 1) << "one zero, then quiet";
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_EQ(ended.front().id, 1u);
+  EXPECT_EQ(ended.front().outcome, GoalOutcome::kAborted);
+  EXPECT_NE(ended.front().text.find("odometry on /odom is "), std::string::npos) << ended.front().text;
+  EXPECT_NE(ended.front().text.find("the goal is not resumed when odometry returns"), std::string::npos)
+      << ended.front().text;
+  EXPECT_TRUE(ended.front().measured);
+  EXPECT_FALSE(core_.activeGoal());
   ASSERT_TRUE(core_.lastStatus());
   EXPECT_EQ(core_.lastStatus()->status, ControlStatus::kOdomTimeout);
   EXPECT_EQ(core_.lastStatus()->message, last_message) << "the latest tick's message";
 
   const int back = 2 + 3 * timeout_ticks;
-  const TickResult resumed = robot_.step(tickNs(back));
-  EXPECT_EQ(resumed.status, ControlStatus::kActive);
-  ASSERT_EQ(resumed.log.size(), 1u);
-  EXPECT_EQ(resumed.log.front().level, LogLevel::kInfo);
-  EXPECT_EQ(resumed.log.front().text, "odometry on /odom is back: control resumes");
-  EXPECT_TRUE(resumed.drive_started);
+  const TickResult returned = robot_.step(tickNs(back));
+  EXPECT_EQ(returned.status, ControlStatus::kIdle) << "the aborted goal is not resumed";
+  EXPECT_FALSE(returned.send_command);
+  ASSERT_EQ(returned.log.size(), 1u);
+  EXPECT_EQ(returned.log.front().level, LogLevel::kInfo);
+  EXPECT_EQ(returned.log.front().text, "odometry on /odom is back");
+  for (int k = back + 1; k < back + timeout_ticks; ++k)
+  {
+    EXPECT_FALSE(robot_.step(tickNs(k)).send_command) << "tick " << k;
+  }
+}
+
+TEST_F(ControllerCoreTest, StaleOdometryWithoutAGoalWarnsOnce)
+{
+  robot_.step(tickNs(0));
+  const int timeout_ticks = static_cast<int>(std::ceil(core_.params().odom_timeout * 1e9 / period_));
+  int warnings = 0;
+  for (int k = 1; k < 1 + 3 * timeout_ticks; ++k)
+  {
+    const TickResult result = core_.tick(tickNs(k));
+    warnings += static_cast<int>(result.log.size());
+    EXPECT_TRUE(result.ended.empty());
+  }
+  EXPECT_EQ(warnings, 1);
+}
+
+TEST_F(ControllerCoreTest, AGoalIsRefusedWithoutOdometryOrWithStaleOdometry)
+{
+  const std::optional<std::string> none = core_.goalRefusal(tickNs(0));
+  ASSERT_TRUE(none);
+  EXPECT_EQ(*none, "no odometry on /odom yet: a goal is not kept for a robot that is not there (is the base running?)");
+  robot_.sendOdometry(tickNs(0));
+  EXPECT_FALSE(core_.goalRefusal(tickNs(0)));
+  const int64_t timeout_ns = static_cast<int64_t>(core_.params().odom_timeout * 1e9);
+  EXPECT_FALSE(core_.goalRefusal(tickNs(0) + timeout_ns)) << "at odom_timeout it is still fresh";
+  const std::optional<std::string> stale = core_.goalRefusal(tickNs(0) + timeout_ns + period_);
+  ASSERT_TRUE(stale);
+  EXPECT_NE(stale->find("odometry on /odom is 0.52 s old (odom_timeout 0.5 s)"), std::string::npos) << *stale;
+}
+
+TEST_F(ControllerCoreTest, AGoalSetBeforeAnyOdometryEndsAtTheNextTickAndNothingMovesLater)
+{
+  core_.setGoal(3, { 0.1, 0.1, 0.0 }, tickNs(0));
+  const TickResult first = core_.tick(tickNs(1));
+  EXPECT_EQ(first.status, ControlStatus::kOdomTimeout);
+  EXPECT_FALSE(first.send_command);
+  ASSERT_EQ(first.ended.size(), 1u);
+  EXPECT_EQ(first.ended.front().outcome, GoalOutcome::kAborted);
+  EXPECT_EQ(first.ended.front().text, "no odometry on /odom yet");
+  EXPECT_FALSE(first.ended.front().measured);
+  for (int k = 2; k < 50; ++k)
+  {
+    const TickResult later = robot_.step(tickNs(k));
+    EXPECT_EQ(later.status, ControlStatus::kIdle);
+    EXPECT_FALSE(later.send_command);
+  }
+  EXPECT_EQ(robot_.pose_.x, 0.0);
+  EXPECT_EQ(robot_.pose_.y, 0.0);
+}
+
+TEST_F(ControllerCoreTest, AGoalOfARobotThatDoesNotMoveIsAbortedAfterPatienceWithTheReason)
+{
+  robot_.step(tickNs(0));
+  core_.setGoal(5, { 0.3, 0.1, 0.0 }, tickNs(0));
+  const int patience_ticks = static_cast<int>(std::llround(core_.params().patience * 1e9 / period_));
+  std::optional<GoalEnd> end;
+  int k = 1;
+  int ended_at = -1;
+  for (; k < 3 * patience_ticks && !end; ++k)
+  {
+    robot_.sendOdometry(tickNs(k));  // the base ignores its commands: the pose stays
+    const TickResult result = core_.tick(tickNs(k));
+    if (!result.ended.empty())
+    {
+      end = result.ended.front();
+      ended_at = k;
+      EXPECT_EQ(result.status, ControlStatus::kIdle);
+      EXPECT_TRUE(result.send_command) << "one zero";
+      EXPECT_EQ(result.command.body.v, 0.0);
+      EXPECT_EQ(result.command.body.omega, 0.0);
+      EXPECT_FALSE(result.has_goal);
+    }
+    else
+    {
+      EXPECT_EQ(result.status, ControlStatus::kActive) << "tick " << k;
+    }
+  }
+  ASSERT_TRUE(end);
+  EXPECT_EQ(ended_at, 1 + patience_ticks + 1) << "the first tick more than patience after the first driven one";
+  EXPECT_EQ(end->outcome, GoalOutcome::kAborted);
+  EXPECT_NE(end->text.find("no progress for 5.02 s (patience 5 s)"), std::string::npos) << end->text;
+  EXPECT_NE(end->text.find("base not taking commands"), std::string::npos) << end->text;
+  EXPECT_FALSE(core_.activeGoal());
+  robot_.sendOdometry(tickNs(k));
+  EXPECT_FALSE(core_.tick(tickNs(k)).send_command) << "quiet after the zero";
+}
+
+TEST_F(ControllerCoreTest, PatienceCountsOnTheNewTimelineAfterTimeJumpsBack)
+{
+  // A blocked robot driven on a timeline 100 s ahead for half its patience, then a simulator reset:
+  // the clock goes back by 100 s, and the patience is counted again from the new timeline's first tick.
+  const int64_t ahead_ns = 100 * kNsPerSecond;
+  const int patience_ticks = static_cast<int>(std::llround(core_.params().patience * 1e9 / period_));
+  robot_.sendOdometry(ahead_ns + tickNs(0));
+  core_.setGoal(8, { 0.3, 0.1, 0.0 }, ahead_ns + tickNs(0));
+  for (int k = 1; k < patience_ticks / 2; ++k)
+  {
+    robot_.sendOdometry(ahead_ns + tickNs(k));
+    ASSERT_TRUE(core_.tick(ahead_ns + tickNs(k)).ended.empty());
+  }
+  ASSERT_TRUE(robot_.sendOdometry(tickNs(0)).time_jumped_back);
+  int aborted_at = -1;
+  for (int k = 0; k < 2 * patience_ticks && aborted_at < 0; ++k)
+  {
+    robot_.sendOdometry(tickNs(k));
+    if (!core_.tick(tickNs(k)).ended.empty())
+    {
+      aborted_at = k;
+    }
+  }
+  EXPECT_EQ(aborted_at, patience_ticks + 1) << "the patience starts again at the first tick after the jump";
 }
 
 TEST_F(ControllerCoreTest, OdometryAgesFromItsStampWhenTheClockLagsBehindIt)
@@ -391,6 +518,28 @@ TEST_F(LockstepCoreTest, ClockReportsMissingOrLateOdometryWithoutTakingTheTick)
   // The odometry of the next tick still drives it: the clock took no tick.
   EXPECT_TRUE(robot_.sendOdometry(tickNs(2)).tick_due);
   EXPECT_EQ(lockstep_.tick(tickNs(2)).status, ControlStatus::kIdle);
+}
+
+TEST_F(LockstepCoreTest, ClockReportingLateOdometryAbortsTheGoalBeingDriven)
+{
+  ASSERT_TRUE(robot_.sendOdometry(tickNs(0)).tick_due);
+  lockstep_.tick(tickNs(0));
+  lockstep_.setGoal(2, { 0.1, 0.1, 0.0 }, tickNs(0));
+  ASSERT_TRUE(robot_.sendOdometry(tickNs(1)).tick_due);
+  ASSERT_EQ(lockstep_.tick(tickNs(1)).status, ControlStatus::kActive);
+  const int late = 1 + static_cast<int>(std::ceil(lockstep_.params().odom_timeout * 1e9 / period_)) + 1;
+  const std::optional<TickResult> report = lockstep_.lockstepClockTick(tickNs(late));
+  ASSERT_TRUE(report);
+  EXPECT_FALSE(report->send_command);
+  EXPECT_TRUE(report->log.empty()) << "the goal's end is the one warning";
+  ASSERT_EQ(report->ended.size(), 1u);
+  EXPECT_EQ(report->ended.front().outcome, GoalOutcome::kAborted);
+  EXPECT_NE(report->ended.front().text.find("behind the clock"), std::string::npos) << report->ended.front().text;
+  EXPECT_FALSE(lockstep_.activeGoal());
+  ASSERT_TRUE(lockstep_.lockstepClockTick(tickNs(late + 1)));
+  EXPECT_TRUE(lockstep_.lockstepClockTick(tickNs(late + 1))->log.empty()) << "no warning after the goal's end";
+  EXPECT_TRUE(robot_.sendOdometry(tickNs(2)).tick_due);
+  EXPECT_EQ(lockstep_.tick(tickNs(2)).status, ControlStatus::kIdle) << "not resumed";
 }
 
 TEST_F(LockstepCoreTest, TimeJumpingBackRestartsTheTicksOnTheNewTimeline)

@@ -42,6 +42,7 @@ TEST(Defaults, ControllerParamsInCodeAreTheControllerYamls)
   EXPECT_EQ(code.yaw_tolerance, shipped().yaw_tolerance);
   EXPECT_EQ(code.stopping_time, shipped().stopping_time);
   EXPECT_EQ(code.odom_timeout, shipped().odom_timeout);
+  EXPECT_EQ(code.patience, shipped().patience);
   EXPECT_EQ(code.limits.max_linear_velocity, kNoLimit);  // optional keys: unset, no limit
   EXPECT_EQ(code.limits.max_angular_velocity, kNoLimit);
 }

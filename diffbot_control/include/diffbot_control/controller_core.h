@@ -7,6 +7,7 @@
 
 #include "diffbot_control/controller_params.h"
 #include "diffbot_control/posture_law.h"
+#include "diffbot_control/progress_monitor.h"
 
 namespace diffbot_control
 {
@@ -122,7 +123,7 @@ struct TickResult
   bool feedback_due = false;
   Pose2D robot;  ///< the latest odometry pose [m, m, rad]
 
-  std::vector<GoalEnd> ended;  ///< goals that ended at this tick (reached)
+  std::vector<GoalEnd> ended;  ///< goals that ended at this tick (reached, or aborted)
   std::vector<LogLine> log;    ///< lines to log
 };
 
@@ -140,9 +141,12 @@ struct TickStatus
  * The owner feeds it odometry samples (addOdometry), goals already checked and expressed in the
  * odometry frame (setGoal, cancel) and the ticks of its clock (tick, or lockstepClockTick in
  * lockstep), and publishes what each TickResult says. At each tick the status is, in this order:
- * ODOM_TIMEOUT before the first odometry or while it is older than odom_timeout; IDLE without a
- * goal; REACHED once the goal has been reached (goalReached(), reported once, then held); ACTIVE
- * otherwise, with the law's command limited by limitVelocity(). Outside lockstep a command is due
+ * ODOM_TIMEOUT before the first odometry or while it is older than odom_timeout (a goal being
+ * driven is then aborted: it is never resumed by odometry that comes later); IDLE without a goal;
+ * REACHED once the goal has been reached (goalReached(), reported once, then held); ACTIVE
+ * otherwise, with the law's command limited by limitVelocity(), unless the goal has made no
+ * progress for patience seconds (ProgressMonitor), which aborts it. A goal offered while the
+ * odometry is missing or stale is to be refused (goalRefusal()). Outside lockstep a command is due
  * only while driving and once after (a zero); in lockstep at every tick. In lockstep the odometry
  * stamped at a tick drives that tick, whatever the order in which it and the clock arrive; the clock
  * only reports odometry that is missing or late, without commanding or taking the tick.
@@ -193,6 +197,14 @@ public:
    */
   std::optional<GoalEnd> cancel(GoalId id, int64_t now_ns);
 
+  /**
+   * \brief Why a goal offered now must be refused: no odometry yet, or odometry older than
+   *        odom_timeout. A goal is never kept for a robot that is not there.
+   * \param now_ns the owner's clock [ns]
+   * \return the reason, naming the odometry topic; none when a goal can be taken
+   */
+  std::optional<std::string> goalRefusal(int64_t now_ns) const;
+
   /// \brief True when `id` is the active goal (driven or held).
   bool isActive(GoalId id) const { return active_ && active_->id == id; }
   /// \brief The active goal in the odometry frame, if any [m, m, rad].
@@ -209,7 +221,8 @@ public:
 
   /**
    * \brief Lockstep only: the clock at a tick. Reports odometry that never came or is more than
-   *        odom_timeout behind the clock (ODOM_TIMEOUT, no command, no goal, the tick not taken).
+   *        odom_timeout behind the clock (ODOM_TIMEOUT, no command, the tick not taken); a goal
+   *        being driven is then aborted.
    * \param now_ns the clock's tick [ns]
    * \return the report, when one is due
    */
@@ -238,6 +251,8 @@ private:
 
   /// The end of the active goal at `now_ns`, with the errors at the latest odometry.
   GoalEnd endOf(const ActiveGoal& goal, GoalOutcome outcome, std::string text, int64_t now_ns) const;
+  /// Ends the active goal, not yet reached, as aborted at `now_ns` into `result` (no goal after it).
+  void abortActive(TickResult& result, std::string text, int64_t now_ns);
   /// Fills the command fields of `result` and keeps driving_.
   void decideCommand(TickResult& result, const WheelCommand& command, bool driving);
   /// Keeps the status and message of `result` as the latest and returns it.
@@ -258,6 +273,7 @@ private:
   bool driving_ = false;          ///< the latest command sent drove to a goal
 
   std::optional<ActiveGoal> active_;
+  ProgressMonitor progress_;  ///< of the active goal, from its first driven tick
   std::optional<TickStatus> last_status_;
 };
 

@@ -34,7 +34,10 @@ struct ControllerParams
   /// ... and still within both after coasting on for this long with the measured velocity: the
   /// time the robot takes to stop after a zero command [s] (see goalReached()).
   double stopping_time = 0.05;
-  double odom_timeout = 0.5;                 ///< command zero when odometry is older than this [s]
+  double odom_timeout = 0.5;                 ///< abort the goal, command zero: odometry older than this [s]
+  /// abort a goal that has made no progress (ProgressMonitor: the law's Lyapunov function) for this
+  /// long, as move_base's controller_patience [s]
+  double patience = 5.0;
   double wheel_radius = 0.033;               ///< r [m]
   double wheel_separation = 0.16;            ///< L [m]
   VelocityLimits limits;                     ///< max_wheel_speed, max_linear_velocity, max_angular_velocity
@@ -57,7 +60,7 @@ struct ControllerParams
 
 /**
  * \brief Reads the controller's own keys into their fields, in one order: the one list of them
- *        (gains, control_rate, tolerances, stopping_time, the velocity limits, odom_timeout; not the
+ *        (gains, control_rate, tolerances, stopping_time, the velocity limits, odom_timeout, patience; not the
  *        robot's wheel geometry, nor the node's lockstep and ~output). The optional
  *        max_linear_velocity and max_angular_velocity default to kNoLimit.
  * \tparam Reader has readDouble(key, double& value) for a required key and
@@ -78,6 +81,7 @@ void readControllerKeys(Reader& reader, ControllerParams& params)
   reader.readDouble("max_linear_velocity", params.limits.max_linear_velocity, kNoLimit);
   reader.readDouble("max_angular_velocity", params.limits.max_angular_velocity, kNoLimit);
   reader.readDouble("odom_timeout", params.odom_timeout);
+  reader.readDouble("patience", params.patience);
 }
 
 /**

@@ -1,8 +1,9 @@
 #pragma once
 
 // Goal builders: planar poses for the goal topic, the go_to_pose action and rviz's 2D Pose Estimate,
-// their orientation made by tf2 from a yaw.
+// their orientation made by tf2 from a yaw; the wait for a controller that takes goals.
 
+#include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/GoToPoseGoal.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -11,6 +12,9 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <string>
+
+#include "diffbot_testing/latest.h"
+#include "diffbot_testing/wait.h"
 
 namespace diffbot_testing
 {
@@ -68,6 +72,23 @@ inline geometry_msgs::PoseWithCovarianceStamped poseEstimate(double x, double y,
   msg.pose.pose.position.y = y;
   msg.pose.pose.orientation = yawQuaternion(yaw);
   return msg;
+}
+
+/**
+ * \brief Waits (wall deadline) until the controller's latest state has odometry (any status but
+ *        ODOM_TIMEOUT): before that the controller refuses goals, as it does not keep a goal for a
+ *        robot that is not there.
+ * \param state the controller's controller_state \param timeout [s, wall]
+ */
+inline bool waitForControllerOdometry(const Latest<diffbot_msgs::ControllerState>& state,
+                                      double timeout = kStartupTimeout)
+{
+  return waitFor(
+      [&] {
+        const diffbot_msgs::ControllerState::ConstPtr msg = state.get();
+        return msg && msg->status != diffbot_msgs::ControllerState::ODOM_TIMEOUT;
+      },
+      timeout);
 }
 
 }  // namespace diffbot_testing
