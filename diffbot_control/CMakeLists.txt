@@ -164,6 +164,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_goal_safety ${catkin_LIBRARIES})
   add_dependencies(test_goal_safety posture_controller_node ${catkin_EXPORTED_TARGETS})
 
+  # On sim time with no /clock at all: one warning naming /use_sim_time and the likely cause.
+  add_rostest_gtest(test_startup_no_clock test/startup_no_clock.test test/test_startup_no_clock.cpp)
+  target_link_libraries(test_startup_no_clock ${catkin_LIBRARIES})
+  add_dependencies(test_startup_no_clock posture_controller_node ${catkin_EXPORTED_TARGETS})
+
   # The node in lockstep against a fake lockstep simulator whose clock jumps back by 100 s.
   add_rostest_gtest(test_posture_controller_lockstep test/posture_controller_lockstep.test
     test/test_posture_controller_lockstep.cpp

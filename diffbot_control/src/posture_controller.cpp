@@ -22,6 +22,7 @@ namespace
 using diffbot_msgs::planar::checkPlanarPose;
 using diffbot_msgs::planar::PoseCheck;
 using diffbot_msgs::planar::PoseInput;
+using diffbot_msgs::planar::QuaternionLength;
 using diffbot_msgs::planar::stripSlash;
 
 PoseInput toPoseInput(const geometry_msgs::Pose& pose)
@@ -200,6 +201,8 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::topicGoalCallback, this);
   simple_goal_sub_ = nh_.subscribe(kSimpleGoalTopic, kQueueSize, &PostureController::topicGoalCallback, this);
   action_server_.start();
+  startup_check_ = nh_.createWallTimer(
+      ros::WallDuration(kStartupCheckDelay), [this](const ros::WallTimerEvent&) { checkStartup(); }, true);
   if (params.serve_move_base)
   {
     move_base_server_ = std::make_unique<MoveBaseServer>(
@@ -216,6 +219,27 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
            params.lockstep ? " (lockstep: every tick)" : " (while a goal is driven)", goal_sub_.getTopic().c_str(),
            simple_goal_sub_.getTopic().c_str(), nh_.resolveName("go_to_pose").c_str(),
            params.serve_move_base ? (" and " + nh_.resolveName(kMoveBaseAction)).c_str() : "");
+}
+
+void PostureController::checkStartup()
+{
+  if (ros::Time::isSimTime() && ros::Time::now().isZero())
+  {
+    // Once per process: a fleet's controllers share the clock.
+    ROS_WARN_ONCE("/use_sim_time is true but no /clock has come in %.0f s (wall clock): this controller's time "
+                  "stands still and it will never tick. Is a simulator or 'rosbag play --clock' running? A "
+                  "launch of ours on this master (they set /use_sim_time) may have left it true: for a real "
+                  "robot set it false (rosparam set /use_sim_time false, or controller.launch "
+                  "use_sim_time:=false) and restart the controller",
+                  kStartupCheckDelay);
+    return;
+  }
+  if (!core_.haveOdometry())
+  {
+    ROS_WARN("no odometry on %s in %.0f s (wall clock) since the start: is the base running and publishing it "
+             "there? No goal is taken until it comes",
+             odom_sub_.getTopic().c_str(), kStartupCheckDelay);
+  }
 }
 
 void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
@@ -298,7 +322,8 @@ void PostureController::submit(ActionGoal goal)
 {
   const std::string field = "target_pose.pose";
   geometry_msgs::PoseStamped requested = goal.targetPose();
-  const PoseCheck check = checkPlanarPose(toPoseInput(requested.pose), field);
+  // As move_base: any finite, non-zero, untilted quaternion is normalised (with a warning).
+  const PoseCheck check = checkPlanarPose(toPoseInput(requested.pose), field, QuaternionLength::kAnyNonZero);
   if (!check.valid)
   {
     ROS_WARN("refused %s: %s", goal.source().c_str(), check.error.c_str());
@@ -339,8 +364,9 @@ void PostureController::resolvePendingGoal()
   }
   const std::string frame = pending_->requested.header.frame_id;  // a copy: pending_ is reset below
   std::string tf_error;
-  // A zero stamp means "the latest transform"; otherwise the transform at the goal's stamp.
-  if (tf_buffer_->canTransform(odom_frame_, frame, pending_->requested.header.stamp, ros::Duration(0.0), &tf_error))
+  // A zero stamp means "the latest transform"; otherwise the transform at the goal's stamp. Asked
+  // without a timeout (tf2::BufferCore's check): this tick's answer, retried at the next tick.
+  if (tf_buffer_->canTransform(odom_frame_, frame, pending_->requested.header.stamp, &tf_error))
   {
     geometry_msgs::PoseStamped in_odom;
     try
@@ -356,7 +382,8 @@ void PostureController::resolvePendingGoal()
     {
       ActionGoal goal = std::move(pending_->goal);
       pending_.reset();
-      const PoseCheck check = checkPlanarPose(toPoseInput(in_odom.pose), "target_pose.pose in " + odom_frame_);
+      const PoseCheck check =
+          checkPlanarPose(toPoseInput(in_odom.pose), "target_pose.pose in " + odom_frame_, QuaternionLength::kAnyNonZero);
       if (!check.valid)
       {
         const std::string reason = "after the transform from header.frame_id '" + frame + "' into '" + odom_frame_ +
@@ -371,11 +398,15 @@ void PostureController::resolvePendingGoal()
   }
   if (ros::WallTime::now() > pending_->deadline)
   {
+    const ros::Time pending_stamp = pending_->requested.header.stamp;
     ActionGoal goal = std::move(pending_->goal);
     pending_.reset();
     std::ostringstream reason;
-    reason << "header.frame_id '" << frame << "' cannot be transformed into '" << odom_frame_ << "' within "
-           << kTransformTimeout << " s: " << tf_error;
+    reason << "header.frame_id '" << frame << "' cannot be transformed into '" << odom_frame_ << "': waited "
+           << kTransformTimeout << " s (wall clock) for the transform "
+           << (pending_stamp.isZero() ? std::string("at the latest time")
+                                      : "at the goal's stamp " + std::to_string(pending_stamp.toSec()) + " s")
+           << "; tf2: " << (tf_error.empty() ? std::string("no answer") : tf_error);
     ROS_WARN("refused %s: %s", goal.source().c_str(), reason.str().c_str());
     goal.refuse(reason.str());
   }

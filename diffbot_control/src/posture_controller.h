@@ -27,6 +27,9 @@ namespace diffbot_control
 /// How long a goal in another frame may wait for tf2 to bring it into odom before it is refused
 /// [s, wall clock]. The goal is checked at every control tick meanwhile (never blocking).
 constexpr double kTransformTimeout = 1.0;
+/// How long after its start the controller looks once whether a /clock (on sim time) and its
+/// odometry have come, and warns, naming the likely cause, when not [s, wall clock].
+constexpr double kStartupCheckDelay = 5.0;
 /// Frame of the goals until the first odometry message names its frame.
 constexpr char kDefaultOdomFrame[] = "odom";
 /// Period of repeated warnings about odometry that cannot be used [s, wall clock].
@@ -142,6 +145,8 @@ private:
   /// Diagnostic task: the command rate while commands are due (driving, or every tick in lockstep).
   void commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
+  /// The one look kStartupCheckDelay after the start: warns when no /clock or no odometry has come.
+  void checkStartup();
   /// Checks a goal's pose and either refuses it, activates it, or holds it for tf2.
   void submit(ActionGoal goal);
   /// Tries (without waiting) to bring the goal held for tf2 into odom; refuses it after kTransformTimeout.
@@ -169,6 +174,7 @@ private:
   boost::recursive_mutex reconfigure_mutex_;
   dynamic_reconfigure::Server<PostureControllerConfig> reconfigure_server_;
 
+  ros::WallTimer startup_check_;  ///< one shot, kStartupCheckDelay after the start
   diagnostic_updater::Updater diagnostics_;
   double expected_command_rate_ = 0.0;  ///< control_rate, referenced by command_frequency_ [Hz]
   std::unique_ptr<diagnostic_updater::FrequencyStatus> command_frequency_;

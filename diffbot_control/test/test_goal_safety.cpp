@@ -45,6 +45,7 @@ constexpr double kGoalX = 0.3;            ///< a goal ahead and aside [m]
 constexpr double kGoalY = 0.1;            ///< [m]
 constexpr double kPeriod = 0.02;          ///< one control period at the shipped 50 Hz [s]
 constexpr char kNodeName[] = "/safety/posture_controller";
+constexpr double kStartupWarningWait = 20.0;  ///< wall deadline for the start-up warning (it comes after 5 s) [s]
 
 /// The controller's surroundings, shared by the tests in their order (one timeline): the fake
 /// world, the goal topic, the controller's state and log, an action client.
@@ -137,6 +138,14 @@ TEST_F(GoalSafety, AGoalBeforeAnyOdometryIsAbortedAndNothingMovesWhenOdometryCom
   FakeWorld& world = rig_->world;
   GoToPoseClient& client = *rig_->client;
   const std::string reason = "no odometry on /safety/odom yet";
+  // A few seconds after its start without odometry, the controller says so by itself.
+  EXPECT_TRUE(waitFor(
+      [&] {
+        world.publishClock(world.timeNs());
+        return warnings({ "no odometry on /safety/odom in 5 s", "is the base running" }) == 1;
+      },
+      kStartupWarningWait))
+      << "no start-up warning about the missing odometry";
   ASSERT_TRUE(sendAndWait(kReactionTime)) << "the goal was not answered";
   EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::ABORTED);
   const auto result = client.getResult();

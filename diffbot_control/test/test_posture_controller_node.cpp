@@ -328,7 +328,7 @@ TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
     EXPECT_TRUE(stillRunning());
   }
 
-  // Through the action: zero quaternion, quaternion of length 1.5, a frame tf2 does not know.
+  // Through the action: zero quaternion, a NaN in the quaternion, a frame tf2 does not know.
   struct ActionCase
   {
     geometry_msgs::PoseStamped pose;
@@ -338,10 +338,13 @@ TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
   geometry_msgs::PoseStamped zero_q = makeGoal(0.2, 0.2, 0.0);
   zero_q.pose.orientation.w = 0.0;
   action_cases.push_back({ zero_q, "target_pose.pose.orientation is a quaternion of zero length" });
-  geometry_msgs::PoseStamped long_q = makeGoal(0.2, 0.2, 0.0);
-  long_q.pose.orientation.w = 1.5;
-  action_cases.push_back({ long_q, "target_pose.pose.orientation has length 1.5" });
-  action_cases.push_back({ makeGoal(0.2, 0.2, 0.0, "nowhere"), "header.frame_id 'nowhere'" });
+  geometry_msgs::PoseStamped nan_q = makeGoal(0.2, 0.2, 0.0);
+  nan_q.pose.orientation.z = nan;
+  action_cases.push_back({ nan_q, "target_pose.pose.orientation.z = nan is not finite" });
+  // What was waited for and how long, and tf2's own words (not its "timeout was 0").
+  action_cases.push_back({ makeGoal(0.2, 0.2, 0.0, "nowhere"),
+                           "header.frame_id 'nowhere' cannot be transformed into 'odom': waited 1 s (wall clock) "
+                           "for the transform at the latest time; tf2: " });
   for (const ActionCase& c : action_cases)
   {
     other_client_->sendGoal(makeActionGoal(c.pose));
@@ -374,7 +377,7 @@ TEST_F(PostureControllerNode, InvalidGoalsAreRefusedWhileAValidGoalRuns)
   EXPECT_TRUE(w.wheels_finite);
 }
 
-TEST_F(PostureControllerNode, NearlyUnitQuaternionIsNormalisedWithAWarning)
+TEST_F(PostureControllerNode, AnyNonUnitQuaternionIsNormalisedWithAWarningAsMoveBaseDoes)
 {
   Rig& w = *rig_;
   w.world.place(Pose2D{});
@@ -385,6 +388,15 @@ TEST_F(PostureControllerNode, NearlyUnitQuaternionIsNormalisedWithAWarning)
   EXPECT_NEAR(yawOf(w.latest().goal.pose.orientation), 0.3, kExact);
   EXPECT_TRUE(w.runUntil([&] { return w.logsContaining(rosgraph_msgs::Log::WARN, "normalised") == 1; },
                          kReactionTime));
+  // {z: 0.5, w: 1}, length 1.118: what a hand-typed rostopic goal looks like.
+  geometry_msgs::PoseStamped typed = makeGoal(0.0, 0.05, 0.0);
+  typed.pose.orientation.z = 0.5;
+  typed.pose.orientation.w = 1.0;
+  ASSERT_TRUE(reachByTopic(typed, 0.0, 0.05));
+  EXPECT_NEAR(yawOf(w.latest().goal.pose.orientation), 2.0 * std::atan2(0.5, 1.0), kExact);
+  EXPECT_TRUE(w.runUntil(
+      [&] { return w.logsContaining(rosgraph_msgs::Log::WARN, "orientation has length 1.118") == 1; }, kReactionTime));
+  EXPECT_EQ(w.logsContaining(rosgraph_msgs::Log::WARN, "normalised"), 2u) << "one warning per goal";
 }
 
 TEST_F(PostureControllerNode, GoalsInAnotherFrameAreBroughtIntoOdom)

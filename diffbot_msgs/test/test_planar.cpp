@@ -115,6 +115,39 @@ TEST(PlanarPose, QuaternionFarFromUnitIsRefused)
   }
 }
 
+TEST(PlanarPose, AnyNonZeroLengthIsNormalisedWithAWarningForGoals)
+{
+  // move_base takes {z: 0.5, w: 1} (length 1.118): so do goals.
+  PoseInput p;
+  p.qz = 0.5;
+  p.qw = 1.0;
+  const PoseCheck c = checkPlanarPose(p, "target_pose.pose", QuaternionLength::kAnyNonZero);
+  ASSERT_TRUE(c.valid) << c.error;
+  EXPECT_TRUE(mentions(c.warning, "target_pose.pose.orientation has length 1.118")) << c.warning;
+  EXPECT_TRUE(mentions(c.warning, "normalised")) << c.warning;
+  EXPECT_NEAR(c.pose.yaw, 2.0 * std::atan2(0.5, 1.0), kExact);
+  for (double length : { 0.01, 0.5, 2.0, 1000.0 })
+  {
+    const PoseCheck scaled = checkPlanarPose(yawPose(0.0, 0.0, 0.8, length), "pose", QuaternionLength::kAnyNonZero);
+    ASSERT_TRUE(scaled.valid) << length << ": " << scaled.error;
+    EXPECT_NEAR(scaled.pose.yaw, 0.8, kExact) << length;
+    EXPECT_FALSE(scaled.warning.empty()) << length;
+  }
+  // Still refused: zero length, NaN, a tilt.
+  PoseInput zero;
+  zero.qw = 0.0;
+  EXPECT_FALSE(checkPlanarPose(zero, "pose", QuaternionLength::kAnyNonZero).valid);
+  PoseInput nan = p;
+  nan.qz = std::nan("");
+  EXPECT_FALSE(checkPlanarPose(nan, "pose", QuaternionLength::kAnyNonZero).valid);
+  PoseInput tilted;
+  tilted.qx = 2.0 * std::sin(0.1);
+  tilted.qw = 2.0 * std::cos(0.1);
+  const PoseCheck t = checkPlanarPose(tilted, "pose", QuaternionLength::kAnyNonZero);
+  EXPECT_FALSE(t.valid);
+  EXPECT_TRUE(mentions(t.error, "tilts")) << t.error;
+}
+
 TEST(PlanarPose, TiltedQuaternionIsRefused)
 {
   // Rotation of 0.2 rad about x: the robot would lie on its side.

@@ -135,6 +135,13 @@ struct PoseInput
   double qw = 1.0;  ///< orientation.w [-]
 };
 
+/// \brief Which quaternion lengths checkPlanarPose() normalises.
+enum class QuaternionLength
+{
+  kNearUnit,   ///< within kQuaternionNormTolerance of 1 (odometry, pose estimates); refused beyond
+  kAnyNonZero  ///< any finite, non-zero length, as move_base takes goals (with a warning)
+};
+
 /// \brief Outcome of checkPlanarPose().
 struct PoseCheck
 {
@@ -147,14 +154,16 @@ struct PoseCheck
 /**
  * \brief Checks that a pose is a usable planar pose and extracts x, y, yaw.
  *
- * Refused: any non-finite field; a quaternion of zero length; one whose length differs from 1 by
- * more than kQuaternionNormTolerance; one that tilts the z axis by more than kMaxTilt. A length
- * within the tolerance is normalised and reported in PoseCheck::warning.
+ * Refused: any non-finite field; a quaternion of zero length; with QuaternionLength::kNearUnit one
+ * whose length differs from 1 by more than kQuaternionNormTolerance; one that tilts the z axis by
+ * more than kMaxTilt. Any other length is normalised and reported in PoseCheck::warning.
  * \param pose the pose fields
  * \param field_prefix name of the pose in the messages, e.g. "target_pose.pose"
+ * \param lengths which lengths are normalised rather than refused
  * \return the result; error names the field, e.g. "target_pose.pose.position.x"
  */
-inline PoseCheck checkPlanarPose(const PoseInput& pose, const std::string& field_prefix = "pose")
+inline PoseCheck checkPlanarPose(const PoseInput& pose, const std::string& field_prefix = "pose",
+                                 QuaternionLength lengths = QuaternionLength::kNearUnit)
 {
   PoseCheck check;
   const std::pair<const char*, double> fields[] = {
@@ -179,7 +188,7 @@ inline PoseCheck checkPlanarPose(const PoseInput& pose, const std::string& field
     check.error = field_prefix + ".orientation is a quaternion of zero length (all of x, y, z, w are 0)";
     return check;
   }
-  if (std::abs(norm - 1.0) > kQuaternionNormTolerance)
+  if (lengths == QuaternionLength::kNearUnit && std::abs(norm - 1.0) > kQuaternionNormTolerance)
   {
     std::ostringstream msg;
     msg << field_prefix << ".orientation has length " << norm << ", more than " << kQuaternionNormTolerance * 100.0
