@@ -47,6 +47,29 @@ public:
   void readDouble(const std::string& key, double& value) { read(key, value, nullptr); }
   void readDouble(const std::string& key, double& value, double default_value) { read(key, value, &default_value); }
 
+  /// A missing key keeps the default; anything but YAML's true/false fails (as ParamReader::readBool).
+  void readBool(const std::string& key, bool& value, bool default_value)
+  {
+    const auto it = keys_.find(key);
+    if (it == keys_.end())
+    {
+      value = default_value;
+      return;
+    }
+    if (it->second.IsScalar())
+    {
+      try
+      {
+        value = it->second.as<bool>();  // YAML's booleans, as rosparam reads them
+        return;
+      }
+      catch (const YAML::Exception&)
+      {
+      }
+    }
+    fail("parameter '" + key + "' = '" + YAML::Dump(it->second) + "' has the wrong type: expected true/false");
+  }
+
   void fail(const std::string& error)
   {
     if (error_.empty())

@@ -23,3 +23,8 @@ odom_timeout: 0.5            # a goal with older odometry is aborted, the comman
 # its lowest value for this long is aborted (a blocked robot, a base that ignores its commands), as
 # move_base's controller_patience [s].
 patience: 5.0
+# Once rho is inside half of xy_tolerance, hold the position and turn to the goal heading with
+# omega = K2 (goal yaw - yaw), as DWA's latch_xy_goal_tolerance; false: the paper's law to the end
+# (its four-point results). Worth it where the law turns slowly on the spot (a goal on the robot's
+# own position with another heading, a centre of mass ahead of the wheels): see the README.
+turn_in_place: false

@@ -267,7 +267,21 @@ TickResult ControllerCore::tick(int64_t now_ns)
     return keep(std::move(result));
   }
 
-  if (!progress_.observe(law_.lyapunov(result.errors), now_ns))
+  // turn_in_place, as DWA's latch_xy_goal_tolerance: latched well inside the tolerance, so that the
+  // robot still coasting from the law's last command stays inside it; released (the law drives
+  // again) only if the position is lost.
+  const bool latch = params_.turn_in_place && !active_->turning &&
+                     result.errors.rho < kTurnInPlaceLatchFraction * params_.xy_tolerance;
+  const bool release = active_->turning && result.errors.rho >= params_.xy_tolerance;
+  if (latch || release)
+  {
+    active_->turning = latch;
+    progress_.restart();  // a new measure of progress: alpha and delta are ill-defined at rho ~ 0
+  }
+  const PostureErrors& e = result.errors;
+  const double progress_value =
+      active_->turning ? 0.5 * (e.rho * e.rho + e.yaw_error * e.yaw_error) : law_.lyapunov(e);
+  if (!progress_.observe(progress_value, now_ns))
   {
     std::ostringstream text;
     text << "no progress for " << progress_.sinceProgress() << " s (patience " << progress_.patience()
@@ -282,11 +296,10 @@ TickResult ControllerCore::tick(int64_t now_ns)
   }
 
   result.status = ControlStatus::kActive;
-  result.message = "driving to the goal";
-  decideCommand(result,
-                limitVelocity(law_.command(result.errors), params_.wheel_radius, params_.wheel_separation,
-                              params_.limits),
-                true);
+  result.message = active_->turning ? "turning in place to the goal heading" : "driving to the goal";
+  const BodyVelocity wanted = active_->turning ? BodyVelocity{ 0.0, law_.gains().k2 * result.errors.yaw_error }
+                                               : law_.command(result.errors);
+  decideCommand(result, limitVelocity(wanted, params_.wheel_radius, params_.wheel_separation, params_.limits), true);
   result.feedback_due = true;
   return keep(std::move(result));
 }

@@ -382,6 +382,86 @@ TEST_F(ControllerCoreTest, AGoalOfARobotThatDoesNotMoveIsAbortedAfterPatienceWit
   EXPECT_FALSE(core_.tick(tickNs(k)).send_command) << "quiet after the zero";
 }
 
+/// The shipped parameters with turn_in_place on.
+ControllerParams turnInPlaceParams()
+{
+  ControllerParams params = defaultParams();
+  params.turn_in_place = true;
+  return params;
+}
+
+TEST(ControllerCoreTurnInPlace, OnTheGoalPositionItHoldsThePositionAndTurnsToTheHeading)
+{
+  ControllerCore core(turnInPlaceParams(), kOdomTopic);
+  KinematicRobot robot(core);
+  robot.pose_ = { 0.0, 0.0, 0.75 * M_PI };  // the law's slowest start: on the goal, turned 135 deg
+  robot.step(kStartNs);
+  core.setGoal(1, { 0.0, 0.0, 0.0 }, kStartNs);
+  const int64_t period = core.grid().period_ns;
+  std::optional<GoalEnd> end;
+  int k = 1;
+  for (; k < kMaxTicks && !end; ++k)
+  {
+    const TickResult result = robot.step(kStartNs + k * period);
+    if (!result.ended.empty())
+    {
+      end = result.ended.front();
+      break;
+    }
+    ASSERT_EQ(result.status, ControlStatus::kActive);
+    EXPECT_EQ(result.message, "turning in place to the goal heading");
+    EXPECT_EQ(result.command.body.v, 0.0) << "tick " << k;
+    EXPECT_LE(std::abs(result.command.wheels.right), core.params().limits.max_wheel_speed * (1.0 + 1e-12));
+    EXPECT_NEAR(result.command.wheels.right, -result.command.wheels.left, 1e-12) << "a turn on the spot";
+  }
+  ASSERT_TRUE(end);
+  EXPECT_EQ(end->outcome, GoalOutcome::kSucceeded);
+  EXPECT_EQ(robot.pose_.x, 0.0);
+  EXPECT_EQ(robot.pose_.y, 0.0);
+  EXPECT_LT(std::abs(end->yaw_error), core.params().yaw_tolerance);
+  // 2.36 rad at the wheel-speed limit (6 rad/s: 2.48 rad/s on the spot), then the P turn's tail.
+  EXPECT_LT(end->elapsed, 2.0);
+}
+
+TEST(ControllerCoreTurnInPlace, FromAfarTheLawDrivesUntilRhoIsInsideTheTolerance)
+{
+  ControllerCore with(turnInPlaceParams(), kOdomTopic);
+  ControllerCore without(defaultParams(), kOdomTopic);
+  KinematicRobot a(with);
+  KinematicRobot b(without);
+  a.step(kStartNs);
+  b.step(kStartNs);
+  const Pose2D goal{ kPointAX, kPointAY, 0.0 };
+  with.setGoal(1, goal, kStartNs);
+  without.setGoal(1, goal, kStartNs);
+  const int64_t period = with.grid().period_ns;
+  int turning_from = -1;
+  for (int k = 1; k < kMaxTicks; ++k)
+  {
+    const TickResult ra = a.step(kStartNs + k * period);
+    const TickResult rb = b.step(kStartNs + k * period);
+    if (!ra.ended.empty())
+    {
+      EXPECT_EQ(ra.ended.front().outcome, GoalOutcome::kSucceeded);
+      break;
+    }
+    if (ra.message == "turning in place to the goal heading")
+    {
+      if (turning_from < 0)
+      {
+        turning_from = k;
+        EXPECT_LT(ra.errors.rho, kTurnInPlaceLatchFraction * with.params().xy_tolerance);
+      }
+      EXPECT_EQ(ra.command.body.v, 0.0);
+      continue;
+    }
+    ASSERT_LT(turning_from, 0) << "latched: the law does not come back at tick " << k;
+    EXPECT_EQ(ra.command.body.v, rb.command.body.v) << "tick " << k << ": the paper's law until the latch";
+    EXPECT_EQ(ra.command.body.omega, rb.command.body.omega) << "tick " << k;
+  }
+  EXPECT_GT(turning_from, 0) << "never latched";
+}
+
 TEST_F(ControllerCoreTest, PatienceCountsOnTheNewTimelineAfterTimeJumpsBack)
 {
   // A blocked robot driven on a timeline 100 s ahead for half its patience, then a simulator reset:

@@ -15,6 +15,10 @@ namespace diffbot_control
 /// A goal's name in the core, chosen by the caller (the node numbers its action goals) [-].
 using GoalId = uint64_t;
 
+/// turn_in_place latches once rho is inside this share of xy_tolerance (and releases at the whole
+/// tolerance): a robot still coasting from the law's last command stays inside the tolerance [-].
+constexpr double kTurnInPlaceLatchFraction = 0.5;
+
 /// A stamp within this of k / control_rate is on the tick grid (stamps are whole ns) [ns].
 constexpr int64_t kTickToleranceNs = 1000;
 
@@ -144,7 +148,9 @@ struct TickStatus
  * ODOM_TIMEOUT before the first odometry or while it is older than odom_timeout (a goal being
  * driven is then aborted: it is never resumed by odometry that comes later); IDLE without a goal;
  * REACHED once the goal has been reached (goalReached(), reported once, then held); ACTIVE
- * otherwise, with the law's command limited by limitVelocity(), unless the goal has made no
+ * otherwise, with the law's command limited by limitVelocity() (with turn_in_place, once rho has
+ * come inside kTurnInPlaceLatchFraction of xy_tolerance and until it leaves the tolerance: v = 0,
+ * omega = K2 (psi - phi), limited the same way), unless the goal has made no
  * progress for patience seconds (ProgressMonitor), which aborts it. A goal offered while the
  * odometry is missing or stale is to be refused (goalRefusal()). Outside lockstep a command is due
  * only while driving and once after (a zero); in lockstep at every tick. In lockstep the odometry
@@ -247,6 +253,7 @@ private:
     Pose2D pose;            ///< in the odometry frame [m, m, rad]
     int64_t start_ns = -1;  ///< first tick that drove it; -1 before [ns]
     bool reached = false;   ///< reached and reported: held
+    bool turning = false;   ///< turn_in_place: rho came inside xy_tolerance; the heading is turned to
   };
 
   /// The end of the active goal at `now_ns`, with the errors at the latest odometry.

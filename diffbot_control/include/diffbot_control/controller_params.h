@@ -41,6 +41,9 @@ struct ControllerParams
   double wheel_radius = 0.033;               ///< r [m]
   double wheel_separation = 0.16;            ///< L [m]
   VelocityLimits limits;                     ///< max_wheel_speed, max_linear_velocity, max_angular_velocity
+  /// once rho is inside half of xy_tolerance, hold the position and turn to the goal heading with
+  /// omega = K2 (psi - phi) (DWA's latch_xy_goal_tolerance); false: the paper's law to the end
+  bool turn_in_place = false;
   bool lockstep = false;                     ///< compute each tick from the odometry stamped at that tick
   OutputType output = OutputType::kWheelCmd;  ///< ~output
   bool serve_move_base = true;               ///< ~serve_move_base: serve the move_base action
@@ -60,11 +63,13 @@ struct ControllerParams
 
 /**
  * \brief Reads the controller's own keys into their fields, in one order: the one list of them
- *        (gains, control_rate, tolerances, stopping_time, the velocity limits, odom_timeout, patience; not the
+ *        (gains, control_rate, tolerances, stopping_time, the velocity limits, odom_timeout, patience,
+ *        turn_in_place; not the
  *        robot's wheel geometry, nor the node's lockstep and ~output). The optional
  *        max_linear_velocity and max_angular_velocity default to kNoLimit.
  * \tparam Reader has readDouble(key, double& value) for a required key and
- *         readDouble(key, double& value, double default_value) for an optional one, e.g.
+ *         readDouble(key, double& value, double default_value) for an optional one and
+ *         readBool(key, bool& value, bool default_value), e.g.
  *         diffbot_msgs::ParamReader
  */
 template <class Reader>
@@ -82,6 +87,7 @@ void readControllerKeys(Reader& reader, ControllerParams& params)
   reader.readDouble("max_angular_velocity", params.limits.max_angular_velocity, kNoLimit);
   reader.readDouble("odom_timeout", params.odom_timeout);
   reader.readDouble("patience", params.patience);
+  reader.readBool("turn_in_place", params.turn_in_place, false);
 }
 
 /**
