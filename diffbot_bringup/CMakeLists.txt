@@ -269,6 +269,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(fleet_test ${catkin_EXPORTED_TARGETS})
   add_rostest(test/fleet_process.test DEPENDENCIES fleet_test)
 
+  # rospy's SimpleActionClient at full lockstep speed: every goal ends, for the client too.
+  add_rostest(test/action_soak.test)
+
   # Clock tests.
   # The test is the clock and a follower simulator (publish_clock false) follows it: nothing is
   # published before the first /clock and both nodes start within one period of it (with the

@@ -64,6 +64,7 @@ add_dependencies(${PROJECT_NAME}_core ${catkin_EXPORTED_TARGETS})
 add_library(${PROJECT_NAME}_nodelet
   src/action_goal.cpp
   src/controller_group.cpp
+  src/goal_ends.cpp
   src/posture_controller.cpp
   src/posture_controller_nodelet.cpp
   src/read_controller_params.cpp

@@ -76,15 +76,6 @@ void ActionGoal::accept()
   std::visit([](auto& handle) { handle.setAccepted(); }, handle_);
 }
 
-void ActionGoal::refuse(const std::string& reason)
-{
-  GoalEnd never_driven;
-  never_driven.outcome = GoalOutcome::kAborted;
-  never_driven.text = reason;
-  accept();
-  end(never_driven);
-}
-
 void ActionGoal::end(const GoalEnd& end)
 {
   if (auto* handle = std::get_if<GoToPoseServer::GoalHandle>(&handle_))

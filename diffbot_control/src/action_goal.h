@@ -35,10 +35,11 @@ public:
   /// \copydoc is
   bool is(const MoveBaseServer::GoalHandle& handle) const;
 
+  /// \brief When it arrived [wall clock].
+  ros::WallTime received() const { return received_; }
+
   /// \brief Sets it active.
   void accept();
-  /// \brief Accepts and aborts it at once with `reason` (never driven: no errors in the result).
-  void refuse(const std::string& reason);
   /**
    * \brief Sends its result: GoToPose's with the errors and elapsed time of `end` where measured;
    *        move_base's is empty (the outcome is its status and text).
@@ -56,6 +57,7 @@ public:
 private:
   std::variant<GoToPoseServer::GoalHandle, MoveBaseServer::GoalHandle> handle_;
   std::string source_;
+  ros::WallTime received_ = ros::WallTime::now();
 };
 
 }  // namespace diffbot_control

@@ -162,6 +162,7 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
         withStatusListTimeout(nh_, "go_to_pose"), "go_to_pose",
         [this](GoToPoseServer::GoalHandle handle) { submit(ActionGoal(handle)); },
         [this](GoToPoseServer::GoalHandle handle) { cancelGoal(handle); }, false)
+  , ends_(nh_)
   , reconfigure_server_(reconfigure_mutex_, private_nh_)
   , diagnostics_(nh_, private_nh_)
 {
@@ -305,7 +306,7 @@ void PostureController::cancelGoal(const Handle& handle)
     if (end)
     {
       ROS_INFO("%s canceled: stopping", active_->goal.source().c_str());
-      active_->goal.end(*end);
+      ends_.end(active_->goal, *end);
     }
     active_.reset();
     return;
@@ -313,7 +314,7 @@ void PostureController::cancelGoal(const Handle& handle)
   if (pending_ && pending_->goal.is(handle))
   {
     ROS_INFO("%s canceled while waiting for its transform", pending_->goal.source().c_str());
-    pending_->goal.end({ 0, GoalOutcome::kCanceled, "canceled by the client" });
+    ends_.end(pending_->goal, { 0, GoalOutcome::kCanceled, "canceled by the client" });
     pending_.reset();
   }
 }
@@ -327,7 +328,7 @@ void PostureController::submit(ActionGoal goal)
   if (!check.valid)
   {
     ROS_WARN("refused %s: %s", goal.source().c_str(), check.error.c_str());
-    goal.refuse(check.error);
+    ends_.refuse(goal, check.error);
     return;
   }
   if (!check.warning.empty())
@@ -349,7 +350,7 @@ void PostureController::submit(ActionGoal goal)
   {
     ROS_INFO("%s superseded by %s before its frame could be resolved", pending_->goal.source().c_str(),
              goal.source().c_str());
-    pending_->goal.end({ 0, GoalOutcome::kCanceled, "superseded by a newer goal before its frame could be resolved" });
+    ends_.end(pending_->goal, { 0, GoalOutcome::kCanceled, "superseded by a newer goal before its frame could be resolved" });
   }
   requested.header.frame_id = frame;
   pending_ = PendingGoal{ std::move(goal), requested, ros::WallTime::now() + ros::WallDuration(kTransformTimeout) };
@@ -389,7 +390,7 @@ void PostureController::resolvePendingGoal()
         const std::string reason = "after the transform from header.frame_id '" + frame + "' into '" + odom_frame_ +
                                    "': " + check.error;
         ROS_WARN("refused %s: %s", goal.source().c_str(), reason.c_str());
-        goal.refuse(reason);
+        ends_.refuse(goal, reason);
         return;
       }
       activate(std::move(goal), check.pose);
@@ -408,7 +409,7 @@ void PostureController::resolvePendingGoal()
                                       : "at the goal's stamp " + std::to_string(pending_stamp.toSec()) + " s")
            << "; tf2: " << (tf_error.empty() ? std::string("no answer") : tf_error);
     ROS_WARN("refused %s: %s", goal.source().c_str(), reason.str().c_str());
-    goal.refuse(reason.str());
+    ends_.refuse(goal, reason.str());
   }
 }
 
@@ -418,7 +419,7 @@ void PostureController::activate(ActionGoal goal, const Pose2D& pose_in_odom)
   if (const std::optional<std::string> refusal = core_.goalRefusal(now_ns))
   {
     ROS_WARN("refused %s: %s", goal.source().c_str(), refusal->c_str());
-    goal.refuse(*refusal);
+    ends_.refuse(goal, *refusal);
     return;
   }
   const GoalId id = next_goal_id_++;
@@ -426,7 +427,7 @@ void PostureController::activate(ActionGoal goal, const Pose2D& pose_in_odom)
   if (preempted && active_)
   {
     ROS_INFO("%s preempted by %s", active_->goal.source().c_str(), goal.source().c_str());
-    active_->goal.end(*preempted);
+    ends_.end(active_->goal, *preempted);
   }
   goal.accept();
   ROS_INFO("%s accepted: %s in '%s'", goal.source().c_str(), describePose(pose_in_odom).c_str(), odom_frame_.c_str());
@@ -521,7 +522,7 @@ void PostureController::publishResult(const TickResult& result)
     {
       ROS_WARN("%s aborted: %s", active_->goal.source().c_str(), end.text.c_str());
     }
-    active_->goal.end(end);
+    ends_.end(active_->goal, end);
     if (end.outcome != GoalOutcome::kSucceeded)
     {
       active_.reset();  // the core has no goal after an abort

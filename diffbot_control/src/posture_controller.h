@@ -18,6 +18,7 @@
 
 #include "diffbot_control/PostureControllerConfig.h"
 #include "action_goal.h"
+#include "goal_ends.h"
 #include "diffbot_control/controller_core.h"
 #include "diffbot_control/controller_params.h"
 
@@ -170,6 +171,7 @@ private:
   actionlib::GoalIDGenerator goal_ids_;
   GoToPoseServer action_server_;
   std::unique_ptr<MoveBaseServer> move_base_server_;  ///< null when ~serve_move_base is false
+  GoalEnds ends_;  ///< after the servers: the goals still waiting end before the servers go
 
   boost::recursive_mutex reconfigure_mutex_;
   dynamic_reconfigure::Server<PostureControllerConfig> reconfigure_server_;

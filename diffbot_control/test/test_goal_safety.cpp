@@ -44,6 +44,7 @@ constexpr double kQuietSpan = 2.0;        ///< sim time odometry runs after a re
 constexpr double kGoalX = 0.3;            ///< a goal ahead and aside [m]
 constexpr double kGoalY = 0.1;            ///< [m]
 constexpr double kPeriod = 0.02;          ///< one control period at the shipped 50 Hz [s]
+constexpr double kMinResultDelay = 0.05;  ///< no result sooner after the goal came (goal_ends.h) [s, wall]
 constexpr char kNodeName[] = "/safety/posture_controller";
 constexpr double kStartupWarningWait = 20.0;  ///< wall deadline for the start-up warning (it comes after 5 s) [s]
 
@@ -146,7 +147,10 @@ TEST_F(GoalSafety, AGoalBeforeAnyOdometryIsAbortedAndNothingMovesWhenOdometryCom
       },
       kStartupWarningWait))
       << "no start-up warning about the missing odometry";
+  const ros::WallTime sent = ros::WallTime::now();
   ASSERT_TRUE(sendAndWait(kReactionTime)) << "the goal was not answered";
+  EXPECT_GE((ros::WallTime::now() - sent).toSec(), kMinResultDelay)
+      << "a result sooner than a SimpleActionClient can take it (ros/actionlib#206)";
   EXPECT_EQ(client.getState(), actionlib::SimpleClientGoalState::ABORTED);
   const auto result = client.getResult();
   ASSERT_TRUE(result);
