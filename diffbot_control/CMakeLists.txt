@@ -87,16 +87,22 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   # The tests of "the default gains" read them from the file that defines them,
   # config/posture_controller.yaml, and the wheel geometry from the default robot's YAML,
-  # diffbot_bringup/config/diffbot.yaml (test/shipped_config.h, yaml-cpp). Only that file's path is
-  # used (a dependency on diffbot_bringup would be a cycle: it runs this package's node). In a
-  # workspace of diffbot_msgs and diffbot_control alone, the geometry comes from
-  # config/turtlebot3_burger.yaml, the same r and L.
+  # diffbot_description/config/diffbot.yaml (test/shipped_config.h, yaml-cpp), a test dependency.
+  # In a workspace of diffbot_msgs and diffbot_control alone, the geometry comes from
+  # config/turtlebot3_burger.yaml, the same r and L. A diffbot_description in the same workspace
+  # must be found: otherwise the tests would quietly use the Burger's file.
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
   set(DIFFBOT_CONTROLLER_YAML "${PROJECT_SOURCE_DIR}/config/posture_controller.yaml")
-  set(DIFFBOT_SHIPPED_YAML "${CMAKE_SOURCE_DIR}/diffbot_bringup/config/diffbot.yaml")
-  set(DIFFBOT_DEFAULT_ROBOT_PRESENT 1)
-  if(NOT EXISTS "${DIFFBOT_SHIPPED_YAML}")
+  set(diffbot_description_search QUIET)
+  if("diffbot_description" IN_LIST CATKIN_ORDERED_PACKAGES)
+    set(diffbot_description_search REQUIRED)
+  endif()
+  find_package(diffbot_description ${diffbot_description_search})
+  if(diffbot_description_FOUND)
+    set(DIFFBOT_SHIPPED_YAML "${diffbot_description_CONFIG_DIR}/diffbot.yaml")
+    set(DIFFBOT_DEFAULT_ROBOT_PRESENT 1)
+  else()
     set(DIFFBOT_SHIPPED_YAML "${PROJECT_SOURCE_DIR}/config/turtlebot3_burger.yaml")
     set(DIFFBOT_DEFAULT_ROBOT_PRESENT 0)
   endif()
@@ -123,10 +129,10 @@ if(CATKIN_ENABLE_TESTING)
 
   # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS: only where
   # diffbot_sim is in the workspace (a test dependency; the controller itself does not need it).
-  # A diffbot_sim in the same workspace (${CMAKE_SOURCE_DIR} is its source space) must be found:
-  # otherwise this test would be left out without a word.
+  # A diffbot_sim in the same workspace must be found: otherwise this test would be left out
+  # without a word.
   set(diffbot_sim_search QUIET)
-  if(EXISTS "${CMAKE_SOURCE_DIR}/diffbot_sim/package.xml")
+  if("diffbot_sim" IN_LIST CATKIN_ORDERED_PACKAGES)
     set(diffbot_sim_search REQUIRED)
   endif()
   find_package(diffbot_sim ${diffbot_sim_search})

@@ -22,6 +22,7 @@
   <depend>tf2</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>tf2_ros</depend>
+  <test_depend>diffbot_description</test_depend>
   <test_depend>diffbot_sim</test_depend>
   <test_depend>diffbot_testing</test_depend>
   <test_depend>rostest</test_depend>

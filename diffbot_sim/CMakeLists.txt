@@ -13,10 +13,8 @@ find_package(catkin REQUIRED COMPONENTS
   nav_msgs
   nodelet
   pluginlib
-  rosbag
   roscpp
   rosgraph_msgs
-  roslib
   sensor_msgs
   std_msgs
   std_srvs
@@ -26,8 +24,6 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
 )
 find_package(Eigen3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -53,14 +49,12 @@ catkin_package(
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS})
-# Eigen as a system header: GCC's -Wmaybe-uninitialized false positives inside its small dynamic
-# products (the identification's least squares) are not ours to fix.
+# Eigen as a system header (its own warnings are not ours to fix).
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
 
-# ROS-free model library: parameters, eq 1-16, RK4, identification of the parameter groups.
+# ROS-free model library: parameters, eq 1-16, RK4 (diffbot_identification fits it to a robot).
 add_library(${PROJECT_NAME}_core
   src/diff_drive_model.cpp
-  src/identification.cpp
   src/model_params.cpp
   src/simulator.cpp
 )
@@ -87,20 +81,6 @@ add_executable(${PROJECT_NAME}_node src/${PROJECT_NAME}_node.cpp)
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
-# Identification tools (docs/IDENTIFY.md): a run's bag and robot files (rosbag, yaml-cpp), then
-# `identify` (fit the parameter groups, write a robot file) and `validate` (replay, prediction error).
-add_library(${PROJECT_NAME}_identify src/identify/robot_file.cpp src/identify/run_bag.cpp)
-target_link_libraries(${PROJECT_NAME}_identify ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
-target_include_directories(${PROJECT_NAME}_identify SYSTEM PUBLIC ${YAML_CPP_INCLUDE_DIRS})
-add_dependencies(${PROJECT_NAME}_identify ${catkin_EXPORTED_TARGETS})
-add_executable(${PROJECT_NAME}_identify_tool src/identify/identify.cpp)
-set_target_properties(${PROJECT_NAME}_identify_tool PROPERTIES OUTPUT_NAME identify)
-target_link_libraries(${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_identify ${catkin_LIBRARIES})
-add_executable(${PROJECT_NAME}_validate_tool src/identify/validate.cpp)
-set_target_properties(${PROJECT_NAME}_validate_tool PROPERTIES OUTPUT_NAME validate)
-target_link_libraries(${PROJECT_NAME}_validate_tool ${PROJECT_NAME}_identify ${catkin_LIBRARIES})
-catkin_install_python(PROGRAMS scripts/plot_validation.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-
 # Measurement tools: roscpp round trip between two processes, and the achieved real-time factor.
 add_executable(ping_pong src/tools/ping_pong.cpp)
 target_link_libraries(ping_pong ${catkin_LIBRARIES})
@@ -108,8 +88,7 @@ add_executable(rtf_meter src/tools/rtf_meter.cpp)
 target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_identify ${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_node
-                ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_params ${PROJECT_NAME}_validate_tool ping_pong rtf_meter
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_params ping_pong rtf_meter
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -127,20 +106,6 @@ if(CATKIN_ENABLE_TESTING)
     test/test_simulator.cpp
     test/test_main.cpp
   )
-  # Identification of the parameter groups on runs simulated in-process.
-  catkin_add_gtest(test_identification test/test_identification.cpp test/test_main.cpp)
-  if(TARGET test_identification)
-    target_link_libraries(test_identification ${PROJECT_NAME}_core)
-  endif()
-  # The tools on bags written with rosbag::Bag: a bag without /odom, and identify + validate end to end.
-  catkin_add_gtest(test_identify_bag test/test_identify_bag.cpp test/test_main.cpp)
-  if(TARGET test_identify_bag)
-    target_link_libraries(test_identify_bag ${PROJECT_NAME}_identify ${catkin_LIBRARIES})
-    add_dependencies(test_identify_bag ${PROJECT_NAME}_identify_tool ${PROJECT_NAME}_validate_tool)
-    target_compile_definitions(test_identify_bag PRIVATE
-      IDENTIFY_EXE="$<TARGET_FILE:${PROJECT_NAME}_identify_tool>"
-      VALIDATE_EXE="$<TARGET_FILE:${PROJECT_NAME}_validate_tool>")
-  endif()
   # The reader of the lockstep diagnostic (header-only; messages, no master).
   catkin_add_gtest(test_diagnostic_names test/test_diagnostic_names.cpp test/test_main.cpp)
   # 1e5 simulated seconds of turning (about 30 s of CPU), a binary of its own.
@@ -152,16 +117,23 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_diff_drive_model ${PROJECT_NAME}_core)
   endif()
 
-  # The defaults in code against the YAML files, where the workspace holds them.
-  set(DIFFBOT_SHIPPED_YAML "${CMAKE_SOURCE_DIR}/diffbot_bringup/config/diffbot.yaml")
-  set(DIFFBOT_CONTROLLER_YAML "${CMAKE_SOURCE_DIR}/diffbot_control/config/posture_controller.yaml")
-  if(EXISTS "${DIFFBOT_SHIPPED_YAML}" AND EXISTS "${DIFFBOT_CONTROLLER_YAML}")
-    catkin_add_gtest(test_sim_defaults test/test_defaults.cpp test/test_main.cpp)
-    target_link_libraries(test_sim_defaults ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
-    target_include_directories(test_sim_defaults SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
-    target_compile_definitions(test_sim_defaults PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
-      DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
-  endif()
+  # diffbot_testing: the test robot's defaults (default_params.h) and the rostests' kit.
+  find_package(diffbot_testing REQUIRED)
+  include_directories(${diffbot_testing_INCLUDE_DIRS})
+
+  # The simulator's own rostests: diffbot_sim_node with the robot of diffbot_description, in a
+  # namespace, at realtime_factor 5 (test/sim_integration.test), and beside a second commander.
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(sim_integration_test test/sim_integration.test test/test_sim_integration.cpp)
+  target_link_libraries(sim_integration_test ${catkin_LIBRARIES})
+  add_dependencies(sim_integration_test ${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/sim_conflict.test DEPENDENCIES sim_integration_test)
+  # The simulator as a drop-in base: base_footprint, start pose, initialpose; publish_tf false,
+  # joint names, covariances.
+  add_rostest_gtest(sim_drop_in_test test/sim_drop_in.test test/test_sim_drop_in.cpp)
+  target_link_libraries(sim_drop_in_test ${catkin_LIBRARIES})
+  add_dependencies(sim_drop_in_test ${PROJECT_NAME}_node ${catkin_EXPORTED_TARGETS})
+  add_rostest(test/sim_drop_in_no_tf.test DEPENDENCIES sim_drop_in_test)
 
   # Micro-benchmarks (Google Benchmark): built with the package, never run by the tests.
   # Meaningful only with an optimised library; the workspace builds Release (tools/setup.sh).

@@ -16,9 +16,6 @@
   <depend>pluginlib</depend>
   <depend>rosgraph_msgs</depend>
   <depend>roscpp</depend>
-  <depend>rosbag</depend>
-  <depend>roslib</depend>
-  <depend>yaml-cpp</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
@@ -28,10 +25,14 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <test_depend>diffbot_description</test_depend>
+  <test_depend>diffbot_testing</test_depend>
+  <test_depend>robot_state_publisher</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>rostopic</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

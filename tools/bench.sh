@@ -25,10 +25,10 @@ ws="${DIFFBOT_WS:-$root/build/ws}"
 out="${BENCH_RESULTS:-$root/results}"
 smoke=0; [ "${1:-}" = "--smoke" ] && smoke=1
 window=5; pings=5000; min_time=0.5; fleets="1 10 100"; big=100; repetitions=5
-sweep_grid="$root/diffbot_bringup/config/sweeps/bench.yaml"
+sweep_grid="$root/diffbot_experiments/config/sweeps/bench.yaml"
 # The smoke run has every row of the table, with small fleets so it stays short.
 if [ $smoke = 1 ]; then window=1; pings=500; min_time=0.05; fleets="1 2 3"; big=3; repetitions=3
-  sweep_grid="$root/diffbot_bringup/config/sweeps/default.yaml"; fi
+  sweep_grid="$root/diffbot_experiments/config/sweeps/default.yaml"; fi
 mkdir -p "$out"
 set +u; source "$ws/devel/setup.bash"; set -u
 csv="$out/bench.csv"
@@ -198,7 +198,7 @@ row "four-point experiment: first goal to last result" "$goals_ms" ms
 #    the smaller default grid), on 2 threads and on 1.
 sweep_row() {  # threads
   local r
-  r=$(rosrun diffbot_bringup sweep --grid "$sweep_grid" --threads "$1" --no-png --output "$out/bench_sweep_$1" 2>&1) ||
+  r=$(rosrun diffbot_experiments sweep --grid "$sweep_grid" --threads "$1" --no-png --output "$out/bench_sweep_$1" 2>&1) ||
     fail "sweep on $1 threads: $r"
   echo "$r" | grep -q " 0 not;" || fail "sweep on $1 threads: a run did not reach its goal: $r"
   local robot_s wall runs_s rate per

@@ -45,7 +45,7 @@ case "$runner_end" in
 esac
 echo "demo: the scenario runner ended with exit code ${runner_exit:-unknown}, and roslaunch with it"
 echo "demo: roslaunch wall time $(((end_ms - start_ms) / 1000)).$(((end_ms - start_ms) % 1000 / 100)) s (start-up included)"
-/usr/bin/python3 "$root/diffbot_bringup/scripts/plot_results.py" "$results" || { echo "demo: plotting failed"; exit 1; }
+/usr/bin/python3 "$root/diffbot_experiments/scripts/plot_results.py" "$results" || { echo "demo: plotting failed"; exit 1; }
 /usr/bin/python3 - "$results/summary.csv" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))

@@ -29,7 +29,7 @@ mkdir -p "$results" "$work/bin" "$work/artifacts"
 
 flags=(-std=c++17 -O1 -g -fno-omit-frame-pointer -Wall -Wextra
   -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-  -I"$root/diffbot_msgs/include" -I"$root/diffbot_sim/include" -I"$root/diffbot_control/include" -I"$root/diffbot_sim/fuzz" -I"$root/diffbot_sim/test"
+  -I"$root/diffbot_msgs/include" -I"$root/diffbot_sim/include" -I"$root/diffbot_control/include" -I"$root/diffbot_testing/include"
   -isystem /usr/include/eigen3)
 sim_core=("$root/diffbot_sim/src/diff_drive_model.cpp" "$root/diffbot_sim/src/model_params.cpp"
   "$root/diffbot_sim/src/simulator.cpp")

@@ -10,7 +10,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # and ROS tools started with "#!/usr/bin/env python3" (rostopic, hztest, ...) would pick it.
 export PATH="/usr/bin:/bin:$PATH"
 ws="${DIFFBOT_WS:-$root/build/ws}"
-read -r -a packages <<<"${DIFFBOT_PACKAGES:-diffbot_msgs diffbot_testing diffbot_sim diffbot_control diffbot_bringup}"
+read -r -a packages <<<"${DIFFBOT_PACKAGES:-diffbot_msgs diffbot_description diffbot_testing diffbot_sim diffbot_control diffbot_identification diffbot_experiments diffbot_bringup}"
 
 install_missing() {
   if [ -n "${ROS_DISTRO:-}" ] && command -v catkin_make >/dev/null 2>&1; then

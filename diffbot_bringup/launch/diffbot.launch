@@ -5,7 +5,7 @@
      action, or rviz's 2D Nav Goal (move_base_simple/goal). -->
 <launch>
   <arg name="ns" default="/" doc="robot namespace (/: global); topics and TF live inside it"/>
-  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="the robot's parameter YAML (loaded after controller_config: it may override its keys)"/>
+  <arg name="config" default="$(find diffbot_description)/config/diffbot.yaml" doc="the robot's parameter YAML (loaded after controller_config: it may override its keys)"/>
   <arg name="controller_config" default="$(find diffbot_control)/config/posture_controller.yaml" doc="the controller's gains, tolerances and timing"/>
   <arg name="output" default="wheel_cmd" doc="what the controller publishes: wheel_cmd (stamped wheel speeds) or cmd_vel (geometry_msgs/Twist, as for any diff-drive base; not with lockstep)"/>
   <arg name="serve_move_base" default="true" doc="the controller also serves the move_base action (false beside a real move_base)"/>
@@ -61,13 +61,13 @@
     </node>
 
     <param name="robot_description"
-           command="$(find diffbot_bringup)/scripts/diffbot_description.py --base-frame $(arg base_frame)"/>
+           command="$(find diffbot_description)/scripts/diffbot_description.py --base-frame $(arg base_frame)"/>
     <group if="$(arg visualisation)">
       <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
       <node pkg="diffbot_bringup" type="path_publisher" name="path_publisher"/>
     </group>
 
-    <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_bringup)/rviz/diffbot.rviz">
+    <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_description)/rviz/diffbot.rviz">
       <remap from="/move_base_simple/goal" to="move_base_simple/goal"/>
     </node>
 

@@ -15,7 +15,7 @@
      Nodes start in the order written: the driver first, so that the simulator (last) waits for
      it at its first tick instead of running ahead. -->
 <launch>
-  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="the robot file: the simulated robot (sim) and the parameters the excitation is computed from"/>
+  <arg name="config" default="$(find diffbot_description)/config/diffbot.yaml" doc="the robot file: the simulated robot (sim) and the parameters the excitation is computed from"/>
   <arg name="bag" doc="the bag to write (a path ending in .bag; an existing file is overwritten)"/>
   <arg name="sim" default="true" doc="true: run our simulator in lockstep at full speed; false: drive the robot that is running"/>
   <arg name="output" default="wheel_cmd" doc="what the driver publishes: wheel_cmd (stamped wheel speeds) or cmd_vel (geometry_msgs/Twist; not with sim)"/>
@@ -24,7 +24,7 @@
   <arg name="speed_fraction" default="0.8" doc="fraction of the robot file's max_wheel_speed the excitation uses at most"/>
   <arg name="odom_timeout" default="0.5" doc="sim:=false: stop when odometry is older than this [s]"/>
 
-  <node pkg="diffbot_bringup" type="excite_driver" name="excite_driver" output="screen" required="true">
+  <node pkg="diffbot_identification" type="excite_driver" name="excite_driver" output="screen" required="true">
     <param name="config" value="$(arg config)"/>
     <param name="bag" value="$(arg bag)"/>
     <param name="lockstep" value="$(arg sim)"/>

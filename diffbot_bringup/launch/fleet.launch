@@ -10,12 +10,12 @@
 <launch>
   <arg name="robots" default="10" doc="number of robots (>= 1)"/>
   <arg name="ns" default="/" doc="namespace of the fleet; robot i is ns/robot_i"/>
-  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML shared by every robot"/>
+  <arg name="config" default="$(find diffbot_description)/config/diffbot.yaml" doc="parameter YAML shared by every robot"/>
   <arg name="lockstep" default="false" doc="simulator waits for every robot's command at every control period"/>
   <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
   <arg name="nodelet" default="true" doc="simulator and controllers as nodelets in one manager (fleet_manager); false: two processes"/>
   <arg name="goals" default="true" doc="send each robot a goal and end the launch when all have answered"/>
-  <arg name="scenario" default="$(find diffbot_bringup)/config/four_points.yaml" doc="goals of fleet_goals"/>
+  <arg name="scenario" default="$(find diffbot_experiments)/config/four_points.yaml" doc="goals of fleet_goals"/>
   <arg name="results_file" default="" doc="fleet_goals writes one CSV row per robot here (empty: none)"/>
   <arg name="timeout" default="120.0" doc="wall-clock limit of fleet_goals [s]"/>
   <arg name="required" default="true" doc="end the launch when fleet_goals ends (rostests set false)"/>

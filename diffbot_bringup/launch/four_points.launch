@@ -12,8 +12,8 @@
      missed, 2 setup error, 3 interrupted). -->
 <launch>
   <arg name="ns" default="/" doc="robot namespace (&quot;/&quot;: global; roslaunch refuses an empty ns)"/>
-  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
-  <arg name="scenario" default="$(find diffbot_bringup)/config/four_points.yaml" doc="scenario YAML"/>
+  <arg name="config" default="$(find diffbot_description)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="scenario" default="$(find diffbot_experiments)/config/four_points.yaml" doc="scenario YAML"/>
   <arg name="lockstep" default="true" doc="simulator waits for the controller's command at every control period: repeatable runs at any speed"/>
   <arg name="realtime_factor" default="0.0" doc="simulated s per wall s; 0 = as fast as possible (with lockstep the result does not depend on the speed)"/>
   <arg name="rviz" default="false" doc="open rviz"/>
@@ -34,7 +34,7 @@
   </include>
 
   <group ns="$(arg ns)">
-    <node pkg="diffbot_bringup" type="scenario_runner" name="scenario_runner" output="screen"
+    <node pkg="diffbot_experiments" type="scenario_runner" name="scenario_runner" output="screen"
           required="$(arg required)">
       <param name="scenario" value="$(arg scenario)"/>
       <param name="results_dir" value="$(arg results_dir)"/>

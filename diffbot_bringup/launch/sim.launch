@@ -4,7 +4,7 @@
      nodelet manager), which publishes odom, TF odom->base_link, joint_states and /clock. -->
 <launch>
   <arg name="ns" default="/" doc="robot namespace (/: global); topics and TF live inside it"/>
-  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="config" default="$(find diffbot_description)/config/diffbot.yaml" doc="parameter YAML"/>
   <arg name="lockstep" default="false" doc="simulator waits for the controller's command at every control period: repeatable runs at any speed"/>
   <arg name="realtime_factor" default="1.0" doc="simulated s per wall s; 0 = as fast as possible"/>
   <arg name="rviz" default="false" doc="open rviz (diffbot.launch draws the full scene)"/>
@@ -49,7 +49,7 @@
       <param name="initial_yaw" value="$(arg yaw)" type="double"/>
     </node>
 
-    <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_bringup)/rviz/diffbot.rviz"/>
+    <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find diffbot_description)/rviz/diffbot.rviz"/>
     <node if="$(arg record)" pkg="rosbag" type="record" name="record"
           args="-O $(arg results_dir)/diffbot.bag /clock odom joint_states wheel_cmd cmd_vel tf tf_static"/>
   </group>

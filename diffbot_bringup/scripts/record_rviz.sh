@@ -4,11 +4,11 @@
 #
 # Usage: record_rviz.sh <bag> <results_dir> [--rviz <config>] [--ns <ns>] [--rate R]
 #                       [--urdf <file>] [--size WxH] [--fps N] [--hold S] [--own-master]
-#   --rviz   rviz configuration (default: diffbot_bringup/rviz/diffbot.rviz)
+#   --rviz   rviz configuration (default: diffbot_description/rviz/diffbot.rviz)
 #   --ns     robot namespace: rviz runs in it (remaps /tf:=tf /tf_static:=tf_static) and every
 #            root-level topic of the bag except /clock and /rosout is played into it
 #   --rate   playback rate factor (default 1)
-#   --urdf   robot description loaded as <ns>/robot_description (default: diffbot_bringup/urdf/diffbot.urdf)
+#   --urdf   robot description loaded as <ns>/robot_description (default: diffbot_description/urdf/diffbot.urdf)
 #   --size   virtual screen size (default 1280x800)
 #   --fps    video frame rate (default 15)
 #   --hold   seconds to keep recording after the bag ended (default 2)
@@ -114,16 +114,17 @@ fi
   { echo "$PROG: error: required Python modules 'rosbag' and 'rosgraph' not importable by $PYTHON" >&2; exit 2; }
 
 # ---- files ------------------------------------------------------------------------------------
-find_share_file() {  # <relative path in diffbot_bringup>; prints the first existing candidate
+find_share_file() {  # <relative path in diffbot_description>; prints the first existing candidate
   local rel="$1" candidate pkg_dir
-  # source tree (scripts/..), then an install space (lib/diffbot_bringup/../../share/diffbot_bringup)
-  for candidate in "$SCRIPT_DIR/../$rel" "$SCRIPT_DIR/../../share/diffbot_bringup/$rel"; do
-    [ -f "$candidate" ] && { (cd "$(dirname "$candidate")" && echo "$PWD/$(basename "$candidate")"); return 0; }
-  done
   if command -v rospack >/dev/null 2>&1; then
-    pkg_dir="$(timeout 10 rospack find diffbot_bringup 2>/dev/null || true)"
+    pkg_dir="$(timeout 10 rospack find diffbot_description 2>/dev/null || true)"
     [ -n "$pkg_dir" ] && [ -f "$pkg_dir/$rel" ] && { echo "$pkg_dir/$rel"; return 0; }
   fi
+  # without a sourced workspace: the source tree (the packages side by side), then an install
+  # space (lib/diffbot_bringup/../../share/diffbot_description)
+  for candidate in "$SCRIPT_DIR/../../diffbot_description/$rel" "$SCRIPT_DIR/../../share/diffbot_description/$rel"; do
+    [ -f "$candidate" ] && { (cd "$(dirname "$candidate")" && echo "$PWD/$(basename "$candidate")"); return 0; }
+  done
   return 1
 }
 [ -f "$bag" ] || die "bag not found: $bag"

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "diffbot_bringup/batch_engine.h"
+#include "diffbot_experiments/batch_engine.h"
 #include <diffbot_testing/main.h>
 #include <diffbot_testing/wait.h>
 #include "scenario_csv.h"
@@ -24,8 +24,8 @@ namespace
 /// Wall-clock deadline for the runner's summary.csv (seven goals in lockstep at full speed) [s].
 constexpr double kScenarioTimeout = 200.0;
 
-using diffbot_bringup::BatchResult;
-using diffbot_bringup::BatchRun;
+using diffbot_experiments::BatchResult;
+using diffbot_experiments::BatchRun;
 
 TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
 {
@@ -41,10 +41,10 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
               pnh.getParam("expected_reached", expected_reached))
       << "missing ~results_dir, ~scenario, ~controller_config, ~config or ~expected_reached";
 
-  diffbot_bringup::Scenario scenario;
-  ASSERT_EQ(diffbot_bringup::loadScenarioFile(scenario_path, scenario), "");
-  diffbot_bringup::EngineConfig config;
-  ASSERT_EQ(diffbot_bringup::loadEngineConfig({ controller_config, robot_config }, config), "");
+  diffbot_experiments::Scenario scenario;
+  ASSERT_EQ(diffbot_experiments::loadScenarioFile(scenario_path, scenario), "");
+  diffbot_experiments::EngineConfig config;
+  ASSERT_EQ(diffbot_experiments::loadEngineConfig({ controller_config, robot_config }, config), "");
   // The files are the ones the nodes were given: a few of their keys on the parameter server.
   double value = 0.0;
   ASSERT_TRUE(nh.getParam("K1", value));
@@ -60,18 +60,18 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
 
   // The engine first: it needs no ROS and is done long before the nodes.
   std::vector<BatchRun> runs;
-  for (const diffbot_bringup::ScenarioGoal& goal : scenario.goals)
+  for (const diffbot_experiments::ScenarioGoal& goal : scenario.goals)
   {
     runs.push_back({ goal.name, scenario.start, goal.pose, goal.time_limit });
   }
-  const std::vector<BatchResult> results = diffbot_bringup::runBatch(config, runs);
+  const std::vector<BatchResult> results = diffbot_experiments::runBatch(config, runs);
 
-  const std::string summary_path = results_dir + "/" + diffbot_bringup::kSummaryFileName;
+  const std::string summary_path = results_dir + "/" + diffbot_experiments::kSummaryFileName;
   ASSERT_TRUE(diffbot_testing::waitFor([&] { return std::filesystem::exists(summary_path); }, kScenarioTimeout))
       << "no " << summary_path << " within " << kScenarioTimeout << " s";
   const diffbot_test::CsvTable summary = diffbot_test::readCsv(summary_path);
   ASSERT_TRUE(summary.ok);
-  EXPECT_EQ(summary.header_line, diffbot_bringup::kSummaryCsvHeader);
+  EXPECT_EQ(summary.header_line, diffbot_experiments::kSummaryCsvHeader);
   ASSERT_EQ(summary.rows.size(), runs.size());
 
   std::ifstream file(summary_path);
@@ -82,7 +82,7 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
   {
     ASSERT_TRUE(static_cast<bool>(std::getline(file, line)));
     EXPECT_EQ(results[i].error, "") << runs[i].name;
-    const std::string engine_row = diffbot_bringup::formatSummaryRow(results[i].summary);
+    const std::string engine_row = diffbot_experiments::formatSummaryRow(results[i].summary);
     // Reached or out of time: the rows of both end at a stamp fixed by the goal's first tick.
     EXPECT_EQ(engine_row, line) << "goal " << runs[i].name
                                 << ": the engine's row (first) differs from the nodes' (second)";

@@ -26,7 +26,7 @@
 #include <system_error>
 #include <vector>
 
-#include "diffbot_bringup/excitation.h"
+#include "diffbot_identification/excitation.h"
 #include "excite_bag.h"
 #include "scenario_runs.h"
 
@@ -76,10 +76,10 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
 {
   const Params p = readParams();
   ASSERT_FALSE(p.config.empty()) << "~config not set";
-  diffbot_bringup::RobotFile robot;
-  ASSERT_EQ("", diffbot_bringup::loadRobotFile(p.config, robot));
-  const diffbot_bringup::ExcitationProfile profile(robot, diffbot_bringup::ExcitationOptions());
-  const double period = diffbot_bringup::ExcitationOptions().control_period;
+  diffbot_identification::RobotFile robot;
+  ASSERT_EQ("", diffbot_identification::loadRobotFile(p.config, robot));
+  const diffbot_identification::ExcitationProfile profile(robot, diffbot_identification::ExcitationOptions());
+  const double period = diffbot_identification::ExcitationOptions().control_period;
 
   ASSERT_FALSE(p.base_dir.empty()) << "~base_dir not set";
   const std::string dir = p.base_dir;  // an anonymous name of its own (the .test file)
@@ -137,7 +137,7 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
   {
     const diffbot_msgs::WheelVelocities& c = commands[static_cast<std::size_t>(k)];
     const double t = static_cast<double>(k) * period;
-    const diffbot_bringup::WheelSpeeds expected = profile.at(t);
+    const diffbot_identification::WheelSpeeds expected = profile.at(t);
     if (std::abs((c.header.stamp - start).toSec() - t) > kStampTolerance || c.right != expected.right ||
         c.left != expected.left)
     {

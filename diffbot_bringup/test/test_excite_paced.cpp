@@ -13,7 +13,7 @@
 #include <set>
 #include <string>
 
-#include "diffbot_bringup/excitation.h"
+#include "diffbot_identification/excitation.h"
 #include "excite_bag.h"
 
 namespace
@@ -36,11 +36,11 @@ TEST(ExcitePaced, DrivesTheProfileInTheBoxAndClosesTheBag)
   ASSERT_TRUE(pnh.getParam("bag", bag_path));
   ASSERT_TRUE(pnh.getParam("box", box));
   pnh.getParam("timeout", timeout);
-  diffbot_bringup::RobotFile robot;
-  ASSERT_EQ("", diffbot_bringup::loadRobotFile(config, robot));
-  diffbot_bringup::ExcitationOptions options;
+  diffbot_identification::RobotFile robot;
+  ASSERT_EQ("", diffbot_identification::loadRobotFile(config, robot));
+  diffbot_identification::ExcitationOptions options;
   options.box_half_size = box;
-  const diffbot_bringup::ExcitationProfile profile(robot, options);
+  const diffbot_identification::ExcitationProfile profile(robot, options);
 
   // The driver writes <bag>.active and renames it once closed: wait for the name.
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);

@@ -1,9 +1,9 @@
 // Issue 12 end to end, as a user does it: `roslaunch diffbot_bringup excite.launch` records a run of
 // each test robot (config/robots: heavier, centre of mass ahead, stronger motors; noise-free, from
-// our simulator), `rosrun diffbot_sim identify` fits it with the default robot's file as the known
+// our simulator), `rosrun diffbot_identification identify` fits it with the default robot's file as the known
 // geometry (r, L and the wheels' m_w, J_w, J_m, which the test robots share), once from the effort and
 // once from the true total mass and wheel inertia, and the fitted file's values must be the test
-// robot's within 1 %; `rosrun diffbot_sim validate` replays the bag's references through the fitted
+// robot's within 1 %; `rosrun diffbot_identification validate` replays the bag's references through the fitted
 // file and must stay within kPathBound of the recorded path; the four-point experiment with the
 // fitted file reaches every goal. The same bag with Gaussian noise on the odometry twist and the
 // wheel speeds (sigma 2 % of the run's peak |v|, |omega| and wheel speed) must give every value
@@ -165,7 +165,7 @@ TEST_P(IdentifyExcite, FittedFileGivesTheRobotsValues)
   {
     const std::string fitted = dir + "/fitted" + (scale == "--effort" ? "_effort" : "_mass") + ".yaml";
     const std::string log = fitted + ".log";
-    ASSERT_EQ(0, run("rosrun diffbot_sim identify " + bag + " --config " + known + " " + scale + " --output " + fitted,
+    ASSERT_EQ(0, run("rosrun diffbot_identification identify " + bag + " --config " + known + " " + scale + " --output " + fitted,
                      log))
         << diffbot_test::readFile(log);
     std::printf("%s %s:\n%s", robot.c_str(), scale.c_str(), diffbot_test::readFile(log).c_str());
@@ -177,7 +177,7 @@ TEST_P(IdentifyExcite, FittedFileGivesTheRobotsValues)
                                                                                        << name;
     }
     const std::string validate_log = fitted + ".validate.log";
-    EXPECT_EQ(0, run("rosrun diffbot_sim validate " + bag + " --config " + fitted + " --max-position-error " +
+    EXPECT_EQ(0, run("rosrun diffbot_identification validate " + bag + " --config " + fitted + " --max-position-error " +
                          std::to_string(kPathBound),
                      validate_log))
         << diffbot_test::readFile(validate_log);
@@ -212,7 +212,7 @@ TEST_P(IdentifyExcite, FittedFileGivesTheRobotsValues)
   const std::string noisy_bag = dir + "/excite_noisy.bag";
   ASSERT_NO_THROW(writeNoisyBag(bag, noisy_bag));
   const std::string noisy_fit = dir + "/fitted_noisy.yaml";
-  ASSERT_EQ(0, run("rosrun diffbot_sim identify " + noisy_bag + " --config " + known + " --effort --output " + noisy_fit,
+  ASSERT_EQ(0, run("rosrun diffbot_identification identify " + noisy_bag + " --config " + known + " --effort --output " + noisy_fit,
                    noisy_fit + ".log"))
       << diffbot_test::readFile(noisy_fit + ".log");
   std::printf("%s noisy --effort:\n%s", robot.c_str(), diffbot_test::readFile(noisy_fit + ".log").c_str());

@@ -12,7 +12,7 @@
 #include <system_error>
 #include <vector>
 
-#include "diffbot_bringup/scenario.h"
+#include "diffbot_experiments/scenario.h"
 #include "diffbot_testing/main.h"
 #include "diffbot_testing/wait.h"
 #include "scenario_csv.h"
@@ -106,7 +106,7 @@ protected:
     {
       return;
     }
-    scenario_error_ = diffbot_bringup::loadScenarioFile(scenario_path_, scenario_);
+    scenario_error_ = diffbot_experiments::loadScenarioFile(scenario_path_, scenario_);
     const std::string summary = results_dir_ + "/summary.csv";
     summary_written_ = diffbot_testing::waitFor([&] { return std::filesystem::exists(summary); }, kScenarioTimeout);
     summary_ = diffbot_test::readCsv(summary);
@@ -155,7 +155,7 @@ protected:
   static inline std::string results_dir_;
   static inline std::string scenario_path_;
   static inline std::string scenario_error_;
-  static inline diffbot_bringup::Scenario scenario_;
+  static inline diffbot_experiments::Scenario scenario_;
   static inline CsvTable summary_;
   static inline double xy_tolerance_ = 0.0;      // [m]
   static inline double yaw_tolerance_ = 0.0;     // [rad]
@@ -174,7 +174,7 @@ TEST_F(FourPoints, reachesAllFourGoals)
   for (size_t i = 0; i < summary_.rows.size(); ++i)
   {
     const std::vector<std::string>& row = summary_.rows[i];
-    const diffbot_bringup::ScenarioGoal& goal = scenario_.goals[i];
+    const diffbot_experiments::ScenarioGoal& goal = scenario_.goals[i];
     ASSERT_EQ(row.size(), kSummaryColumns) << "summary row " << i + 1;
     EXPECT_EQ(row[S_GOAL], goal.name);
     EXPECT_DOUBLE_EQ(number(row, S_X), goal.pose.x) << goal.name;
@@ -201,7 +201,7 @@ TEST_F(FourPoints, goalCsvsHaveTheDocumentedColumnsAndOneRowPerOdom)
   requireSummary();
   for (size_t g = 0; g < scenario_.goals.size(); ++g)
   {
-    const diffbot_bringup::ScenarioGoal& goal = scenario_.goals[g];
+    const diffbot_experiments::ScenarioGoal& goal = scenario_.goals[g];
     SCOPED_TRACE("goal " + goal.name);
     const std::vector<std::vector<double>> rows = readGoal(goal.name);
     ASSERT_GE(rows.size(), 2u);
@@ -262,7 +262,7 @@ TEST_F(FourPoints, reversesFirstForTheGoalsBehind)
   requireSummary();
   for (size_t g = 0; g < scenario_.goals.size(); ++g)
   {
-    const diffbot_bringup::ScenarioGoal& goal = scenario_.goals[g];
+    const diffbot_experiments::ScenarioGoal& goal = scenario_.goals[g];
     SCOPED_TRACE("goal " + goal.name);
     const std::vector<std::vector<double>> rows = readGoal(goal.name);
     const auto first_command = std::find_if(rows.begin(), rows.end(), [](const std::vector<double>& r) {

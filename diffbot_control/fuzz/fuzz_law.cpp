@@ -25,7 +25,7 @@
 #include <stdexcept>
 
 #include "diffbot_control/posture_law.h"
-#include "fuzz_input.h"
+#include "diffbot_testing/fuzz_input.h"
 
 namespace
 {

@@ -27,10 +27,10 @@
 #include <cstdlib>
 #include <stdexcept>
 
-#include "default_params.h"
+#include "diffbot_testing/default_params.h"
 #include "diffbot_sim/diff_drive_model.h"
 #include "diffbot_sim/model_params.h"
-#include "fuzz_input.h"
+#include "diffbot_testing/fuzz_input.h"
 
 namespace
 {
@@ -49,10 +49,10 @@ constexpr uint64_t kMaxStepsPerChunk = 500;   ///< steps with one set of referen
 constexpr uint64_t kRawParamSteps = 10;       ///< steps of a model with raw (unchecked-domain) parameters [-]
 constexpr double kPi = 3.14159265358979323846;
 
-/// The parameters of diffbot_bringup/config/diffbot.yaml (a TurtleBot3-sized robot).
+/// The parameters of diffbot_description/config/diffbot.yaml (a TurtleBot3-sized robot).
 ModelParams nominal()
 {
-  return diffbot_sim::test::defaultParams();
+  return diffbot_testing::defaultParams<ModelParams>();
 }
 
 /// What a failure report prints besides the message: the model under test, if any.

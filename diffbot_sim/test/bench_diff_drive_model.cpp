@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "default_params.h"
+#include "diffbot_testing/default_params.h"
 #include "generic_step.h"
 #include "diffbot_sim/diff_drive_model.h"
 #include "diffbot_sim/simulator.h"
@@ -13,10 +13,12 @@
 namespace
 {
 using diffbot_sim::DiffDriveModel;
+using diffbot_sim::ModelParams;
+using diffbot_sim::SimSettings;
 using diffbot_sim::Simulator;
 using diffbot_sim::WheelSpeeds;
-using diffbot_sim::test::defaultParams;
-using diffbot_sim::test::defaultSettings;
+using diffbot_testing::defaultParams;
+using diffbot_testing::defaultSettings;
 
 constexpr double kStep = 1e-3;            ///< the node's physics step (physics_rate 1000 Hz) [s]
 constexpr int kStepsPerSecond = 1000;     ///< steps in one simulated second at that rate [-]
@@ -26,7 +28,7 @@ constexpr WheelSpeeds kCommand{ 4.0, 3.0 };
 /// One RK4 step of the model.
 void BM_ModelStep(benchmark::State& state)
 {
-  DiffDriveModel model(defaultParams());
+  DiffDriveModel model(defaultParams<ModelParams>());
   model.setWheelReferences(kCommand);
   for (auto _ : state)
   {
@@ -41,7 +43,7 @@ BENCHMARK(BM_ModelStep);
 /// divisions; test_diff_drive_model shows it the same to rounding).
 void BM_ModelStepGenericRk4(benchmark::State& state)
 {
-  DiffDriveModel model(defaultParams());
+  DiffDriveModel model(defaultParams<ModelParams>());
   model.setWheelReferences(kCommand);
   for (auto _ : state)
   {
@@ -77,7 +79,7 @@ BENCHMARK(BM_StepTrigonometry);
 /// One simulated second at physics_rate 1000 Hz: what the node does per simulated second.
 void BM_SimulatedSecond(benchmark::State& state)
 {
-  DiffDriveModel model(defaultParams());
+  DiffDriveModel model(defaultParams<ModelParams>());
   model.setWheelReferences(kCommand);
   for (auto _ : state)
   {
@@ -94,14 +96,14 @@ BENCHMARK(BM_SimulatedSecond)->Unit(benchmark::kMicrosecond);
 /// One publication period of the simulator (10 steps with the watchdog), the command refreshed.
 void BM_SimulatorPeriod(benchmark::State& state)
 {
-  Simulator sim(defaultParams(), defaultSettings());
+  Simulator sim(defaultParams<ModelParams>(), defaultSettings<SimSettings>());
   for (auto _ : state)
   {
     sim.commandWheels(kCommand);
     sim.advancePeriod();
     benchmark::DoNotOptimize(sim);
   }
-  state.SetItemsProcessed(state.iterations() * defaultSettings().stepsPerPeriod());
+  state.SetItemsProcessed(state.iterations() * defaultSettings<SimSettings>().stepsPerPeriod());
 }
 BENCHMARK(BM_SimulatorPeriod);
 

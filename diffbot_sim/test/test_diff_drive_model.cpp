@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "default_params.h"
+#include "diffbot_testing/default_params.h"
 #include "diffbot_sim/diff_drive_model.h"
 #include "diffbot_sim/rk4.h"
 #include "generic_step.h"
@@ -19,7 +19,7 @@ namespace diffbot_sim
 {
 namespace
 {
-using test::defaultParams;
+using diffbot_testing::defaultParams;
 
 constexpr double kNodeStep = 1e-3;  ///< physics step of diffbot_sim_node (physics_rate 1000 Hz) [s]
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -67,7 +67,7 @@ TEST(TractionForce, SaturatesAtMaxForceWithTheErrorSign)
 
 TEST(DiffDriveModel, LargeStepSaturatesAndAcceleratesAt2FmaxOverEffectiveMass)
 {
-  const ModelParams p = defaultParams();
+  const ModelParams p = defaultParams<ModelParams>();
   DiffDriveModel model(p);
   constexpr double kLargeReference = 100.0;  // [rad/s], K_in * 100 = 200 N >> F_max
   constexpr double kRelTol = 1e-12;           // [-]
@@ -112,7 +112,7 @@ TEST(DiffDriveModel, LargeStepSaturatesAndAcceleratesAt2FmaxOverEffectiveMass)
 
 TEST(DiffDriveModel, UnsaturatedForceIsGainTimesWheelSpeedError)
 {
-  const ModelParams p = defaultParams();
+  const ModelParams p = defaultParams<ModelParams>();
   DiffDriveModel model(p);
   constexpr double kRight = 0.4;  // [rad/s], K_in * 0.4 = 0.8 N < F_max
   constexpr double kLeft = -0.3;  // [rad/s]
@@ -126,7 +126,7 @@ TEST(DiffDriveModel, UnsaturatedForceIsGainTimesWheelSpeedError)
 
 TEST(DiffDriveModel, RefusesNonFiniteReferencesAndSteps)
 {
-  DiffDriveModel model(defaultParams());
+  DiffDriveModel model(defaultParams<ModelParams>());
   constexpr double kRight = 1.0;  // [rad/s]
   constexpr double kLeft = 2.0;   // [rad/s]
   ASSERT_TRUE(model.setWheelReferences({ kRight, kLeft }));
@@ -146,7 +146,7 @@ TEST(DiffDriveModel, RefusesNonFiniteReferencesAndSteps)
 
 TEST(DiffDriveModel, SetPoseStopsTheRobotAndKeepsWheelAngles)
 {
-  DiffDriveModel model(defaultParams());
+  DiffDriveModel model(defaultParams<ModelParams>());
   constexpr double kRef = 3.0;       // [rad/s]
   constexpr double kDuration = 0.2;  // [s]
   ASSERT_TRUE(model.setWheelReferences({ kRef, kRef / 2.0 }));
@@ -176,7 +176,7 @@ TEST(DiffDriveModel, SetPoseStopsTheRobotAndKeepsWheelAngles)
 
 TEST(DiffDriveModel, EqualReferencesDriveStraightAtRTimesOmegaRef)
 {
-  const ModelParams p = defaultParams();
+  const ModelParams p = defaultParams<ModelParams>();
   DiffDriveModel model(p);
   constexpr double kRef = 3.0;  // [rad/s], saturates at first (K_in * 3 = 6 N > F_max)
   // Linear time constant ~10 ms (diffbot.yaml): 1 s is ~100 of them, converged to rounding.
@@ -205,7 +205,7 @@ TEST(DiffDriveModel, OppositeReferencesTurnInPlace)
   // behind the axle is balanced by a steady wheel-speed error of the proportional loop).
   // The axle midpoint P therefore runs on a small circle of radius |v_ss / omega| (~0.1 mm here),
   // and stays within its diameter of the start. With d = 0 it stays exactly at the origin.
-  const ModelParams p = defaultParams();
+  const ModelParams p = defaultParams<ModelParams>();
   DiffDriveModel model(p);
   constexpr double kRef = 2.0;          // [rad/s], saturates at first (K_in * 2 = 4 N > F_max)
   constexpr double kDuration = 10.0;    // [s], more than a full turn (2 pi / 0.825 rad/s = 7.6 s)
@@ -259,8 +259,8 @@ TEST(DiffDriveModel, OppositeReferencesTurnInPlace)
 
 TEST(DiffDriveModel, MirroredCommandGivesMirroredTrajectory)
 {
-  DiffDriveModel model(defaultParams());
-  DiffDriveModel mirror(defaultParams());
+  DiffDriveModel model(defaultParams<ModelParams>());
+  DiffDriveModel mirror(defaultParams<ModelParams>());
   constexpr double kTol = 1e-12;  // [m], [rad], [m/s], [rad/s]
   struct Segment
   {
@@ -308,9 +308,9 @@ TEST(DiffDriveModel, MatrixFormMatchesEq14And15)
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
 
   // The defaults, and a robot with a large CoM offset so the Coriolis terms (eq 7) weigh more.
-  ModelParams offset = defaultParams();
+  ModelParams offset = defaultParams<ModelParams>();
   offset.com_offset = 0.08;  // [m]
-  for (const ModelParams& p : { defaultParams(), offset })
+  for (const ModelParams& p : { defaultParams<ModelParams>(), offset })
   {
     DiffDriveModel model(p);
     const double r = p.wheel_radius;
@@ -373,7 +373,7 @@ TEST(DiffDriveModelStep, WrittenOutStepIsTheGenericRk4AndTheTextbookStepToRoundi
   {
     for (const double com_offset : kComOffsets)
     {
-      ModelParams params = defaultParams();
+      ModelParams params = defaultParams<ModelParams>();
       params.com_offset = com_offset;
       DiffDriveModel model(params);
       ASSERT_TRUE(model.setPose(0.3, -0.2, 3.0));
@@ -408,7 +408,7 @@ TEST(DiffDriveModel, Rk4IsFourthOrderInTheUnsaturatedRegime)
 {
   // Small references keep |K_in (omega_ref - omega)| < F_max (checked below), so the right-hand side
   // is smooth and RK4 shows its order: error(h) / error(h / 10) ~ 10^4.
-  const ModelParams p = defaultParams();
+  const ModelParams p = defaultParams<ModelParams>();
   constexpr double kRight = 0.5;  // [rad/s], K_in * 0.5 = 1.0 N < F_max
   constexpr double kLeft = 0.2;   // [rad/s]
   constexpr double kDuration = 0.2;    // [s], ~20 time constants: the whole transient
@@ -487,7 +487,7 @@ TEST(DiffDriveModel, PoseAccuracyOverA10sProfileAtTheNodeStep)
   constexpr double kReferenceConvergedTol = 1e-9;  // [m], the reference's own error must be negligible
 
   auto simulate = [&](int substeps) {
-    DiffDriveModel model(defaultParams());
+    DiffDriveModel model(defaultParams<ModelParams>());
     const double dt = kMs / substeps;
     long ms = 0;
     for (const Segment& seg : profile)

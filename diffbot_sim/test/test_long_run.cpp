@@ -6,11 +6,13 @@
 
 #include <cmath>
 
-#include "default_params.h"
+#include "diffbot_testing/default_params.h"
 #include "diffbot_sim/simulator.h"
 
 namespace
 {
+using diffbot_sim::ModelParams;
+using diffbot_sim::SimSettings;
 using diffbot_sim::Simulator;
 using diffbot_sim::WheelSpeeds;
 using diffbot_sim::wrapAngle;
@@ -26,7 +28,7 @@ constexpr double kCircleTolerance = 1e-6;     ///< distance from the steady circ
 
 TEST(LongRun, ConstantTurningFor1e5SecondsStaysWrappedUnitAndOnItsCircle)
 {
-  Simulator sim(diffbot_sim::test::defaultParams(), diffbot_sim::test::defaultSettings());
+  Simulator sim(diffbot_testing::defaultParams<ModelParams>(), diffbot_testing::defaultSettings<SimSettings>());
   const auto command = [&sim] { ASSERT_TRUE(sim.commandWheels(WheelSpeeds{ kRightRef, kLeftRef })); };
   // Settle, then take the steady state: v, omega, and the circle it implies.
   while (sim.time() < kSettleTime)

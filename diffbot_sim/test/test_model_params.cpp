@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "default_params.h"
+#include "diffbot_testing/default_params.h"
 #include "diffbot_sim/diff_drive_model.h"
 #include "diffbot_sim/model_params.h"
 
@@ -18,7 +18,7 @@ namespace diffbot_sim
 {
 namespace
 {
-using test::defaultParams;
+using diffbot_testing::defaultParams;
 
 /// Hand-computed quantities are compared to this relative tolerance (a few ulps of rounding) [-].
 constexpr double kRelTol = 1e-12;
@@ -55,8 +55,8 @@ TEST(ModelParams, TheKeyTableNamesEveryFieldOnce)
 
 TEST(ModelParams, DefaultsAreValid)
 {
-  EXPECT_EQ(defaultParams().validate(), "");
-  EXPECT_NO_THROW(DiffDriveModel{ defaultParams() });
+  EXPECT_EQ(defaultParams<ModelParams>().validate(), "");
+  EXPECT_NO_THROW(DiffDriveModel{ defaultParams<ModelParams>() });
 }
 
 TEST(ModelParams, DefaultConstructedIsInvalid)
@@ -81,7 +81,7 @@ TEST(ModelParams, EachPositiveKeyRefusesZeroNegativeAndNonFinite)
     }
     for (const Bad& bad : bad_values)
     {
-      ModelParams p = defaultParams();
+      ModelParams p = defaultParams<ModelParams>();
       p.*key.member = bad.value;
       const std::string error = p.validate();
       SCOPED_TRACE(std::string(key.name) + " = " + bad.printed + ": \"" + error + "\"");
@@ -95,7 +95,7 @@ TEST(ModelParams, EachPositiveKeyRefusesZeroNegativeAndNonFinite)
 
 TEST(ModelParams, ComOffsetMustBeFiniteButMayBeNegativeOrZero)
 {
-  ModelParams p = defaultParams();
+  ModelParams p = defaultParams<ModelParams>();
   p.com_offset = kNaN;
   EXPECT_TRUE(contains(p.validate(), "'com_offset'"));
   EXPECT_TRUE(contains(p.validate(), "nan"));
@@ -110,7 +110,7 @@ TEST(ModelParams, ComOffsetMustBeFiniteButMayBeNegativeOrZero)
 
 TEST(ModelParams, ConstructorErrorNamesTheKey)
 {
-  ModelParams p = defaultParams();
+  ModelParams p = defaultParams<ModelParams>();
   p.wheel_separation = 0.0;
   try
   {
@@ -125,7 +125,7 @@ TEST(ModelParams, ConstructorErrorNamesTheKey)
 
 TEST(ModelParams, MassAndInertiaOfTheDefaultsByHand)
 {
-  const ModelParams p = defaultParams();
+  const ModelParams p = defaultParams<ModelParams>();
   // eq 10: m = m_c + 2 m_w = 0.85 + 2 * 0.075
   constexpr double kMass = 1.0;  // [kg]
   // eq 11: J = m_c d^2 + m_w L^2 / 2 + J_c + 2 J_m
@@ -149,7 +149,7 @@ TEST(ModelParams, MassAndInertiaOfTheDefaultsByHand)
 TEST(ModelParams, FormulasFollowTheParameters)
 {
   // Non-default values, so that each term of eq 10-11 is seen with its own weight.
-  ModelParams p = defaultParams();
+  ModelParams p = defaultParams<ModelParams>();
   p.chassis_mass = 2.0;
   p.wheel_mass = 0.3;
   p.com_offset = 0.1;
@@ -173,7 +173,7 @@ TEST(ModelParams, FormulasFollowTheParameters)
 
 TEST(WheelConversions, Eq2To4AreInverses)
 {
-  const ModelParams p = defaultParams();
+  const ModelParams p = defaultParams<ModelParams>();
   constexpr double kV = 0.12;      // [m/s]
   constexpr double kOmega = -0.7;  // [rad/s]
   const WheelSpeeds w = wheelSpeedsFromBody({ kV, kOmega }, p.wheel_radius, p.wheel_separation);

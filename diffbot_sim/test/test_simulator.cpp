@@ -8,15 +8,15 @@
 #include <stdexcept>
 #include <string>
 
-#include "default_params.h"
+#include "diffbot_testing/default_params.h"
 #include "diffbot_sim/simulator.h"
 
 namespace diffbot_sim
 {
 namespace
 {
-using test::defaultParams;
-using test::defaultSettings;
+using diffbot_testing::defaultParams;
+using diffbot_testing::defaultSettings;
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -38,9 +38,9 @@ void advance(Simulator& sim, long periods)
 
 TEST(SimSettings, DefaultsAreValid)
 {
-  EXPECT_EQ(defaultSettings().validate(), "");
+  EXPECT_EQ(defaultSettings<SimSettings>().validate(), "");
   EXPECT_EQ(SimSettings{}.validate(), "");
-  EXPECT_EQ(defaultSettings().stepsPerPeriod(), 10);  // 1000 Hz / 100 Hz
+  EXPECT_EQ(defaultSettings<SimSettings>().stepsPerPeriod(), 10);  // 1000 Hz / 100 Hz
 }
 
 TEST(SimSettings, ErrorsNameTheKeyAndValue)
@@ -69,16 +69,16 @@ TEST(SimSettings, ErrorsNameTheKeyAndValue)
   };
   for (const Case& c : cases)
   {
-    SimSettings s = defaultSettings();
+    SimSettings s = defaultSettings<SimSettings>();
     c.mutate(s);
     const std::string error = s.validate();
     SCOPED_TRACE(std::string(c.what) + ": \"" + error + "\"");
     EXPECT_TRUE(contains(error, c.key));
     EXPECT_TRUE(contains(error, c.value));
-    EXPECT_THROW((Simulator{ defaultParams(), s }), std::invalid_argument);
+    EXPECT_THROW((Simulator{ defaultParams<ModelParams>(), s }), std::invalid_argument);
   }
   // As fast as possible is allowed; so is odom_rate == physics_rate.
-  SimSettings fast = defaultSettings();
+  SimSettings fast = defaultSettings<SimSettings>();
   fast.realtime_factor = 0.0;
   EXPECT_EQ(fast.validate(), "");
   fast.odom_rate = fast.physics_rate;
@@ -88,19 +88,19 @@ TEST(SimSettings, ErrorsNameTheKeyAndValue)
 
 TEST(Simulator, BadModelParamsThrow)
 {
-  ModelParams p = defaultParams();
+  ModelParams p = defaultParams<ModelParams>();
   p.max_traction_force = -1.0;
-  EXPECT_THROW((Simulator{ p, defaultSettings() }), std::invalid_argument);
+  EXPECT_THROW((Simulator{ p, defaultSettings<SimSettings>() }), std::invalid_argument);
 }
 
 // ---- the clock ------------------------------------------------------------------------------------
 
 TEST(Simulator, TimeAdvancesExactlyOnePeriodPerCall)
 {
-  SimSettings settings = defaultSettings();
+  SimSettings settings = defaultSettings<SimSettings>();
   settings.physics_rate = 2000.0;  // [Hz]
   settings.odom_rate = 50.0;       // [Hz] -> 40 steps per period
-  Simulator sim(defaultParams(), settings);
+  Simulator sim(defaultParams<ModelParams>(), settings);
   ASSERT_EQ(settings.stepsPerPeriod(), 40);
   EXPECT_EQ(sim.time(), 0.0);
   EXPECT_EQ(sim.dt(), 1.0 / settings.physics_rate);
@@ -120,7 +120,7 @@ TEST(Simulator, TimeAdvancesExactlyOnePeriodPerCall)
 
 TEST(Simulator, NonFiniteCommandIsRefusedAndThePreviousKept)
 {
-  Simulator sim(defaultParams(), defaultSettings());
+  Simulator sim(defaultParams<ModelParams>(), defaultSettings<SimSettings>());
   EXPECT_TRUE(sim.watchdogActive());  // no command yet
   EXPECT_LT(sim.commandAge(), 0.0);
   constexpr double kRight = 2.0;  // [rad/s]
@@ -129,7 +129,7 @@ TEST(Simulator, NonFiniteCommandIsRefusedAndThePreviousKept)
   EXPECT_FALSE(sim.watchdogActive());
   sim.advancePeriod();
   const double age = sim.commandAge();
-  EXPECT_DOUBLE_EQ(age, 1.0 / defaultSettings().odom_rate);
+  EXPECT_DOUBLE_EQ(age, 1.0 / defaultSettings<SimSettings>().odom_rate);
 
   EXPECT_FALSE(sim.commandWheels({ kNaN, 0.0 }));
   EXPECT_FALSE(sim.commandWheels({ 0.0, -std::numeric_limits<double>::infinity() }));
@@ -143,8 +143,8 @@ TEST(Simulator, NonFiniteCommandIsRefusedAndThePreviousKept)
 
 TEST(Simulator, BodyCommandUsesEq2And3)
 {
-  const ModelParams p = defaultParams();
-  Simulator sim(p, defaultSettings());
+  const ModelParams p = defaultParams<ModelParams>();
+  Simulator sim(p, defaultSettings<SimSettings>());
   constexpr double kV = 0.1;       // [m/s]
   constexpr double kOmega = 0.5;   // [rad/s]
   constexpr double kTol = 1e-12;   // [rad/s]
@@ -155,8 +155,8 @@ TEST(Simulator, BodyCommandUsesEq2And3)
 
 TEST(Simulator, WatchdogZeroesTheReferencesAndTheRobotBrakesToRest)
 {
-  const ModelParams p = defaultParams();
-  const SimSettings settings = defaultSettings();
+  const ModelParams p = defaultParams<ModelParams>();
+  const SimSettings settings = defaultSettings<SimSettings>();
   Simulator sim(p, settings);
   constexpr double kRef = 4.0;       // [rad/s]
   constexpr double kSpeedTol = 1e-9;  // [m/s], [rad/s]
@@ -213,13 +213,13 @@ TEST(Simulator, WatchdogActsAtTheTimeoutWhateverTheTimeOfTheCommand)
   // 7.52 s or 15.54 s (about one period boundary in a hundred below 30 s) was 0.4999999999999989 s
   // old after 50 periods, and the watchdog acted one period late. Every period boundary of the
   // first 30 s gets a command: simulator `phase` takes one at phase, phase + 51, phase + 102, ...
-  const SimSettings settings = defaultSettings();
+  const SimSettings settings = defaultSettings<SimSettings>();
   const long timeout_periods = std::lround(settings.command_timeout * settings.odom_rate);  // 50
   const long cycle = timeout_periods + 1;  // command, 50 periods, one more
   constexpr long kCommandPeriods = 3000;   // 30 s
   for (long phase = 0; phase < cycle; ++phase)
   {
-    Simulator sim(defaultParams(), settings);
+    Simulator sim(defaultParams<ModelParams>(), settings);
     advance(sim, phase);
     for (long period = phase; period < kCommandPeriods; period += cycle)
     {
@@ -236,8 +236,8 @@ TEST(Simulator, WatchdogActsAtTheTimeoutWhateverTheTimeOfTheCommand)
 
 TEST(Simulator, RepeatedCommandsKeepTheWatchdogQuiet)
 {
-  const SimSettings settings = defaultSettings();
-  Simulator sim(defaultParams(), settings);
+  const SimSettings settings = defaultSettings<SimSettings>();
+  Simulator sim(defaultParams<ModelParams>(), settings);
   constexpr double kRef = 1.0;    // [rad/s]
   constexpr long kPeriods = 300;  // 3 s, six timeouts
   for (long i = 0; i < kPeriods; ++i)
@@ -250,7 +250,7 @@ TEST(Simulator, RepeatedCommandsKeepTheWatchdogQuiet)
 
 TEST(Simulator, ClearCommandZeroesTheReferences)
 {
-  Simulator sim(defaultParams(), defaultSettings());
+  Simulator sim(defaultParams<ModelParams>(), defaultSettings<SimSettings>());
   ASSERT_TRUE(sim.commandWheels({ 1.0, 1.0 }));
   sim.clearCommand();
   EXPECT_TRUE(sim.watchdogActive());
@@ -263,7 +263,7 @@ TEST(Simulator, ClearCommandZeroesTheReferences)
 
 TEST(Simulator, SetPoseAndResetStopTheRobotAndClearTheCommand)
 {
-  Simulator sim(defaultParams(), defaultSettings());
+  Simulator sim(defaultParams<ModelParams>(), defaultSettings<SimSettings>());
   constexpr double kRight = 5.0;     // [rad/s]
   constexpr double kLeft = 3.0;      // [rad/s]
   constexpr long kPeriods = 20;      // 0.2 s
@@ -310,7 +310,7 @@ TEST(Simulator, SetPoseAndResetStopTheRobotAndClearTheCommand)
 TEST(SimSettings, LockstepNeedsOdomRateAMultipleOfControlRate)
 {
   constexpr double kNonDivisor = 30.0;  // [Hz], 100 / 30 is not an integer
-  SimSettings s = defaultSettings();
+  SimSettings s = defaultSettings<SimSettings>();
   s.control_rate = kNonDivisor;
   EXPECT_EQ(s.validate(), "");  // without lockstep the controller's rate does not matter
   EXPECT_EQ(s.periodsPerControlPeriod(), 1);
@@ -319,29 +319,29 @@ TEST(SimSettings, LockstepNeedsOdomRateAMultipleOfControlRate)
   EXPECT_TRUE(contains(error, "'control_rate'")) << error;
   EXPECT_TRUE(contains(error, "= 30 ")) << error;
 
-  s.control_rate = defaultSettings().control_rate;  // 50 Hz: two odom periods per control period
+  s.control_rate = defaultSettings<SimSettings>().control_rate;  // 50 Hz: two odom periods per control period
   EXPECT_EQ(s.validate(), "");
   EXPECT_EQ(s.periodsPerControlPeriod(), 2);
 
   s.lockstep_timeout = 0.0;
   EXPECT_TRUE(contains(s.validate(), "'lockstep_timeout'")) << s.validate();
-  s = defaultSettings();
+  s = defaultSettings<SimSettings>();
   s.control_rate = 0.0;
   EXPECT_TRUE(contains(s.validate(), "'control_rate'")) << s.validate();
 }
 
 TEST(Simulator, ControlTicksEveryControlPeriodInLockstep)
 {
-  SimSettings settings = defaultSettings();
+  SimSettings settings = defaultSettings<SimSettings>();
   settings.lockstep = true;  // 100 Hz odom, 50 Hz control
-  Simulator sim(defaultParams(), settings);
+  Simulator sim(defaultParams<ModelParams>(), settings);
   constexpr int kPeriods = 10;
   for (int n = 1; n <= kPeriods; ++n)
   {
     sim.advancePeriod();
     EXPECT_EQ(sim.atControlTick(), n % settings.periodsPerControlPeriod() == 0) << "period " << n;
   }
-  Simulator free_running(defaultParams(), defaultSettings());
+  Simulator free_running(defaultParams<ModelParams>(), defaultSettings<SimSettings>());
   free_running.advancePeriod();
   EXPECT_TRUE(free_running.atControlTick());  // every period without lockstep
 }
@@ -350,8 +350,8 @@ TEST(Simulator, ControlTicksEveryControlPeriodInLockstep)
 
 TEST(Simulator, TwoCommandSourcesConflictUntilOneFallsSilent)
 {
-  const SimSettings settings = defaultSettings();
-  Simulator sim(defaultParams(), settings);
+  const SimSettings settings = defaultSettings<SimSettings>();
+  Simulator sim(defaultParams<ModelParams>(), settings);
   const WheelSpeeds controller_cmd{ 4.0, 4.0 };  // [rad/s]
   const WheelSpeeds teleop_cmd{ -2.0, 2.0 };     // [rad/s]
   const std::string controller = "/posture_controller";
@@ -421,8 +421,8 @@ TEST(Simulator, TwoCommandSourcesConflictUntilOneFallsSilent)
 TEST(Simulator, HeadingStaysWrappedDuringALongTurn)
 {
   // 1e3 simulated seconds of turning in place (1e6 RK4 steps); 1e5 s would be too slow for a unit test.
-  const ModelParams p = defaultParams();
-  const SimSettings settings = defaultSettings();
+  const ModelParams p = defaultParams<ModelParams>();
+  const SimSettings settings = defaultSettings<SimSettings>();
   Simulator sim(p, settings);
   constexpr double kRef = 3.0;           // [rad/s] -> omega = 2 r kRef / L = 1.24 rad/s, ~200 turns
   constexpr double kDuration = 1000.0;   // [s]

@@ -6,7 +6,7 @@
      results_dir with every reached = 1. -->
 <launch>
   <arg name="ns" default="/" doc="robot namespace; the same on both hosts"/>
-  <arg name="scenario" default="$(find diffbot_bringup)/config/four_points.yaml" doc="scenario YAML"/>
+  <arg name="scenario" default="$(find diffbot_experiments)/config/four_points.yaml" doc="scenario YAML"/>
   <arg name="results_dir" doc="where the runner writes goal_*.csv and summary.csv"/>
 
   <group ns="$(arg ns)">
@@ -18,11 +18,11 @@
       <remap from="/move_base_simple/goal" to="goal"/>
     </node>
 
-    <param name="robot_description" textfile="$(find diffbot_bringup)/urdf/diffbot.urdf"/>
+    <param name="robot_description" textfile="$(find diffbot_description)/urdf/diffbot.urdf"/>
     <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
     <node pkg="diffbot_bringup" type="path_publisher" name="path_publisher"/>
 
-    <node pkg="diffbot_bringup" type="scenario_runner" name="scenario_runner" output="screen" required="true">
+    <node pkg="diffbot_experiments" type="scenario_runner" name="scenario_runner" output="screen" required="true">
       <param name="scenario" value="$(arg scenario)"/>
       <param name="results_dir" value="$(arg results_dir)"/>
     </node>

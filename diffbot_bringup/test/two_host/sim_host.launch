@@ -4,7 +4,7 @@
      scenario runner on host B (controller_host.launch). -->
 <launch>
   <arg name="ns" default="/" doc="robot namespace; the same on both hosts"/>
-  <arg name="config" default="$(find diffbot_bringup)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="config" default="$(find diffbot_description)/config/diffbot.yaml" doc="parameter YAML"/>
   <arg name="lockstep" default="true" doc="simulator waits for the controller's command at every control period"/>
   <arg name="realtime_factor" default="0.0" doc="simulated s per wall s; 0 = as fast as possible"/>
 

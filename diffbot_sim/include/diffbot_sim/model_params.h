@@ -11,7 +11,7 @@ namespace diffbot_sim
 /**
  * \brief Physical parameters of the differential-drive robot (paper section II, SI units).
  *
- * The names match the keys of diffbot_bringup/config/diffbot.yaml.
+ * The names match the keys of diffbot_description/config/diffbot.yaml.
  */
 struct ModelParams
 {

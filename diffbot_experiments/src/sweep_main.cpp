@@ -1,0 +1,351 @@
+// rosrun diffbot_experiments sweep: the four-point experiment for every start on a grid around a goal
+// (or for a scenario's goals), for one or more gain sets, in-process by the batch engine on every
+// core. Writes sweep.csv (one row per run), optionally paths.csv, and the maps drawn by
+// scripts/plot_sweep.py. See diffbot_experiments/README.md and include/diffbot_experiments/sweep.h.
+
+#include <ros/package.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sweep.h"
+#include "diffbot_msgs/python_script.h"
+
+namespace
+{
+using diffbot_experiments::BatchResult;
+using diffbot_experiments::BatchRun;
+using diffbot_experiments::EngineConfig;
+using diffbot_experiments::GainSet;
+using diffbot_experiments::SweepSpec;
+
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+constexpr const char* kPlotScript = "plot_sweep.py";
+/// Most runs whose paths --paths writes (the paths CSV has one row per 10 ms of each) [-].
+constexpr size_t kMaxPathRuns = 1000;
+/// Width of the progress bar [characters].
+constexpr int kBarWidth = 40;
+/// How often the progress bar is redrawn [ms].
+constexpr int kProgressPeriodMs = 200;
+
+constexpr const char* kUsage =
+    "usage: sweep (--grid FILE | --scenario FILE) [--config ROBOT.yaml] [--controller FILE]\n"
+    "             [--output DIR] [--threads N] [--paths] [--no-png] [--mark SCENARIO]\n"
+    "  --grid FILE        starts on a grid around a goal, gain sets (config/sweeps/*.yaml)\n"
+    "  --scenario FILE    a scenario's goals from its start instead (e.g. config/four_points.yaml: Fig. 6)\n"
+    "  --config FILE      the robot (default: diffbot_description/config/diffbot.yaml)\n"
+    "  --controller FILE  the controller's keys, loaded first (default: diffbot_control/config/posture_controller.yaml)\n"
+    "  --output DIR       where sweep.csv, paths.csv and the maps go (default: sweep)\n"
+    "  --threads N        worker threads (default: one per core)\n"
+    "  --paths            also write every run's path (paths.csv, at most 1000 runs)\n"
+    "  --no-png           no maps (they need python3-matplotlib)\n"
+    "  --mark SCENARIO    mark a scenario's starts, seen from its goals, on the maps (config/four_points.yaml)\n";
+
+int fail(int code, const std::string& message)
+{
+  std::cerr << "sweep: " << message << std::endl;
+  return code;
+}
+
+struct Args
+{
+  std::string grid;
+  std::string scenario;
+  std::string config;
+  std::string controller;
+  std::string output = "sweep";
+  std::string mark;
+  unsigned threads = 0;
+  bool paths = false;
+  bool png = true;
+};
+
+/// Parses the arguments; returns an error line, or empty. `help` is set for -h/--help.
+std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& help)
+{
+  for (size_t i = 0; i < args.size(); ++i)
+  {
+    const std::string& a = args[i];
+    if (a == "-h" || a == "--help")
+    {
+      help = true;
+      return "";
+    }
+    if (a == "--paths")
+    {
+      out.paths = true;
+      continue;
+    }
+    if (a == "--no-png")
+    {
+      out.png = false;
+      continue;
+    }
+    std::string* target = a == "--grid"       ? &out.grid
+                          : a == "--scenario" ? &out.scenario
+                          : a == "--config"   ? &out.config
+                          : a == "--controller" ? &out.controller
+                          : a == "--output"   ? &out.output
+                          : a == "--mark"     ? &out.mark
+                                              : nullptr;
+    if (target == nullptr && a != "--threads")
+    {
+      return "unknown argument '" + a + "'";
+    }
+    if (i + 1 >= args.size())
+    {
+      return a + " needs a value";
+    }
+    const std::string& value = args[++i];
+    if (target != nullptr)
+    {
+      *target = value;
+      continue;
+    }
+    size_t used = 0;
+    long threads = -1;
+    try
+    {
+      threads = std::stol(value, &used);
+    }
+    catch (const std::exception&)
+    {
+      used = 0;
+    }
+    if (used != value.size() || threads < 1 || threads > 1024)
+    {
+      return "--threads '" + value + "' must be a whole number from 1 to 1024";
+    }
+    out.threads = static_cast<unsigned>(threads);
+  }
+  if (out.grid.empty() == out.scenario.empty())
+  {
+    return "give one of --grid or --scenario";
+  }
+  return "";
+}
+
+/// Draws "[#####.....]  45 % 4500/10000 runs" on the terminal while the batch runs.
+class ProgressBar
+{
+public:
+  ProgressBar(size_t total, bool enabled) : total_(total)
+  {
+    if (enabled)
+    {
+      drawer_ = std::thread([this] {
+        while (!stop_)
+        {
+          draw();
+          std::this_thread::sleep_for(std::chrono::milliseconds(kProgressPeriodMs));
+        }
+      });
+    }
+  }
+  ~ProgressBar() { finish(); }
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+
+  /// Runs finished so far, all gain sets together [-].
+  std::atomic<size_t> finished{ 0 };
+
+  void finish()
+  {
+    if (drawer_.joinable())
+    {
+      stop_ = true;
+      drawer_.join();
+      draw();
+      std::fputc('\n', stderr);
+    }
+  }
+
+private:
+  void draw() const
+  {
+    const size_t done = finished.load();
+    const int filled = total_ == 0 ? kBarWidth : static_cast<int>(kBarWidth * done / total_);
+    const std::string bar = std::string(filled, '#') + std::string(kBarWidth - filled, '.');
+    std::fprintf(stderr, "\rsweep [%s] %3d %% %zu/%zu runs", bar.c_str(),
+                 total_ == 0 ? 100 : static_cast<int>(100 * done / total_), done, total_);
+    std::fflush(stderr);
+  }
+
+  size_t total_;
+  std::atomic<bool> stop_{ false };
+  std::thread drawer_;
+};
+
+/// The package's file, or empty when the package is not found.
+std::string packageFile(const std::string& package, const std::string& relative)
+{
+  const std::string path = ros::package::getPath(package);
+  return path.empty() ? std::string() : path + "/" + relative;
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  Args args;
+  bool help = false;
+  const std::string usage_error = parseArgs(std::vector<std::string>(argv + 1, argv + argc), args, help);
+  if (help)
+  {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!usage_error.empty())
+  {
+    std::cerr << "sweep: " << usage_error << "\n" << kUsage;
+    return kExitUsage;
+  }
+  if (args.controller.empty())
+  {
+    args.controller = packageFile("diffbot_control", "config/posture_controller.yaml");
+  }
+  if (args.config.empty())
+  {
+    args.config = packageFile("diffbot_description", "config/diffbot.yaml");
+  }
+  if (args.controller.empty() || args.config.empty())
+  {
+    return fail(kExitFailure, "cannot find the default configuration (source the workspace, or give --config and "
+                              "--controller)");
+  }
+  EngineConfig config;
+  std::string error = diffbot_experiments::loadEngineConfig({ args.controller, args.config }, config);
+  if (!error.empty())
+  {
+    return fail(kExitFailure, error);
+  }
+  SweepSpec spec;
+  if (!args.grid.empty())
+  {
+    error = diffbot_experiments::loadSweepSpec(args.grid, spec);
+  }
+  else
+  {
+    diffbot_experiments::Scenario scenario;
+    error = diffbot_experiments::loadScenarioFile(args.scenario, scenario);
+    spec = diffbot_experiments::sweepOfScenario(scenario);
+  }
+  if (!error.empty())
+  {
+    return fail(kExitFailure, error);
+  }
+  std::vector<BatchRun> runs = spec.runs();
+  const std::vector<GainSet> sets = spec.gainSetsOr(config.controller.gains);
+  const size_t total = runs.size() * sets.size();
+  if (args.paths && total > kMaxPathRuns)
+  {
+    return fail(kExitFailure, "--paths: " + std::to_string(total) + " runs, more than " +
+                                  std::to_string(kMaxPathRuns) + " (their paths would fill the disk)");
+  }
+  for (BatchRun& run : runs)
+  {
+    run.keep_path = args.paths;
+  }
+  std::vector<EngineConfig> configs;
+  for (const GainSet& set : sets)
+  {
+    EngineConfig with_gains = config;
+    with_gains.controller.gains = set.gains;
+    error = with_gains.validate();
+    if (!error.empty())
+    {
+      return fail(kExitFailure, "gain set '" + set.name + "': " + error);
+    }
+    configs.push_back(with_gains);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(args.output, ec);
+  const std::string csv_path = args.output + "/sweep.csv";
+  std::ofstream csv(csv_path);
+  if (ec || !csv)
+  {
+    return fail(kExitFailure, "cannot write '" + csv_path + "'");
+  }
+  std::ofstream paths;
+  if (args.paths)
+  {
+    paths.open(args.output + "/paths.csv");
+    paths << diffbot_experiments::kSweepPathsHeader << "\n";
+  }
+
+  const unsigned threads = args.threads != 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<std::vector<BatchResult>> results;
+  {
+    ProgressBar bar(total, isatty(STDERR_FILENO) != 0);
+    for (size_t k = 0; k < sets.size(); ++k)
+    {
+      const size_t before = k * runs.size();
+      results.push_back(diffbot_experiments::runBatch(configs[k], runs, threads,
+                                                  [&bar, before](size_t done) { bar.finished = before + done; }));
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  csv << diffbot_experiments::sweepCsvHeader() << "\n";
+  size_t reached = 0;
+  double simulated = 0.0;
+  for (size_t k = 0; k < sets.size(); ++k)
+  {
+    for (size_t i = 0; i < runs.size(); ++i)
+    {
+      const BatchResult& result = results[k][i];
+      if (!result.error.empty())
+      {
+        return fail(kExitFailure, result.error);
+      }
+      csv << diffbot_experiments::formatSweepRow(sets[k], runs[i], result) << "\n";
+      if (args.paths)
+      {
+        paths << diffbot_experiments::formatSweepPath(sets[k], runs[i], result);
+      }
+      reached += result.summary.reached ? 1 : 0;
+      simulated += result.simulated_time;
+    }
+  }
+  csv.close();
+  paths.close();
+  if (!csv || (args.paths && !paths))
+  {
+    return fail(kExitFailure, "writing to '" + args.output + "' failed");
+  }
+  std::printf("sweep: %zu runs (%zu gain set%s), %zu reached, %zu not; %.1f robot-seconds simulated in %.3f s wall "
+              "on %u threads: %.0f runs/s, %.0f robot-s/s (%.0f per thread); %s\n",
+              total, sets.size(), sets.size() == 1 ? "" : "s", reached, total - reached, simulated, wall, threads,
+              total / wall, simulated / wall, simulated / wall / threads, csv_path.c_str());
+  std::fflush(stdout);
+
+  if (args.png)
+  {
+    const std::string script = diffbot_msgs::findScript(kPlotScript, ros::package::getPath("diffbot_experiments"));
+    if (script.empty())
+    {
+      return fail(kExitFailure, std::string("cannot find ") + kPlotScript + " (source the workspace, or --no-png)");
+    }
+    std::vector<std::string> plot_args{ args.output };
+    if (!args.mark.empty())
+    {
+      plot_args.insert(plot_args.end(), { "--mark", args.mark });
+    }
+    const int status = diffbot_msgs::runPythonScript(script, plot_args);
+    if (status != 0)
+    {
+      return fail(kExitFailure, "the plot script failed (status " + std::to_string(status) + ")");
+    }
+  }
+  return 0;
+}
