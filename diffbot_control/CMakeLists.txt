@@ -89,16 +89,20 @@ if(CATKIN_ENABLE_TESTING)
   # config/posture_controller.yaml, and the wheel geometry from the default robot's YAML,
   # diffbot_description/config/diffbot.yaml (test/shipped_config.h, yaml-cpp), a test dependency.
   # In a workspace of diffbot_msgs and diffbot_control alone, the geometry comes from
-  # config/turtlebot3_burger.yaml, the same r and L. A diffbot_description in the same workspace
-  # must be found: otherwise the tests would quietly use the Burger's file.
+  # config/turtlebot3_burger.yaml, the same r and L.
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
   set(DIFFBOT_CONTROLLER_YAML "${PROJECT_SOURCE_DIR}/config/posture_controller.yaml")
-  set(diffbot_description_search QUIET)
-  if("diffbot_description" IN_LIST CATKIN_ORDERED_PACKAGES)
-    set(diffbot_description_search REQUIRED)
-  endif()
-  find_package(diffbot_description ${diffbot_description_search})
+  # diffbot_description and diffbot_sim are test dependencies: where the workspace holds them they
+  # must be found (otherwise a test would quietly use the Burger's file or be left out without a
+  # word); in a workspace of this package alone they are not there.
+  foreach(test_package diffbot_description diffbot_sim)
+    set(search QUIET)
+    if(test_package IN_LIST CATKIN_ORDERED_PACKAGES)
+      set(search REQUIRED)
+    endif()
+    find_package(${test_package} ${search})
+  endforeach()
   if(diffbot_description_FOUND)
     set(DIFFBOT_SHIPPED_YAML "${diffbot_description_CONFIG_DIR}/diffbot.yaml")
     set(DIFFBOT_DEFAULT_ROBOT_PRESENT 1)
@@ -129,13 +133,6 @@ if(CATKIN_ENABLE_TESTING)
 
   # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS: only where
   # diffbot_sim is in the workspace (a test dependency; the controller itself does not need it).
-  # A diffbot_sim in the same workspace must be found: otherwise this test would be left out
-  # without a word.
-  set(diffbot_sim_search QUIET)
-  if("diffbot_sim" IN_LIST CATKIN_ORDERED_PACKAGES)
-    set(diffbot_sim_search REQUIRED)
-  endif()
-  find_package(diffbot_sim ${diffbot_sim_search})
   if(diffbot_sim_FOUND)
     catkin_add_gtest(test_closed_loop_model test/test_closed_loop_model.cpp)
     target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_LIBRARIES}

@@ -35,7 +35,7 @@ using diffbot_control::PostureErrors;
 using diffbot_control::PostureGains;
 using diffbot_control::PostureLaw;
 using diffbot_control::WheelCommand;
-using diffbot_fuzz::FuzzInput;
+using diffbot_testing::FuzzInput;
 
 constexpr double kMinCoordinate = 1.0e-9;   ///< smallest non-zero |position| of the domain [m]
 constexpr double kMaxCoordinate = 1.0e6;    ///< largest |position| of the domain [m]

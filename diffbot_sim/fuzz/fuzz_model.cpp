@@ -34,7 +34,7 @@
 
 namespace
 {
-using diffbot_fuzz::FuzzInput;
+using diffbot_testing::FuzzInput;
 using diffbot_sim::DiffDriveModel;
 using diffbot_sim::ModelParams;
 using diffbot_sim::ModelState;

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <cstring>
 
-namespace diffbot_fuzz
+namespace diffbot_testing
 {
 
 /**
@@ -80,4 +80,4 @@ private:
   size_t offset_ = 0;
 };
 
-}  // namespace diffbot_fuzz
+}  // namespace diffbot_testing
