@@ -124,6 +124,7 @@ if(CATKIN_ENABLE_TESTING)
     DIFFBOT_CONTROLLER_YAML_PATH="${batch_controller_yaml}"
     DIFFBOT_FOUR_POINTS_YAML_PATH="${PROJECT_SOURCE_DIR}/config/four_points.yaml"
     DIFFBOT_DEFAULT_GRID_PATH="${PROJECT_SOURCE_DIR}/config/sweeps/default.yaml"
+    DIFFBOT_COM_AHEAD_YAML_PATH="${diffbot_description_CONFIG_DIR}/robots/com_ahead.yaml"
     SWEEP_EXE="$<TARGET_FILE:sweep>")
 
   # plot_results.py on a generated fixture (python unittest, JUnit XML via rosunit.unitrun)

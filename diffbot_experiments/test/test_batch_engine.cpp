@@ -90,6 +90,12 @@ TEST(BatchEngine, configErrorsNameTheKey)
                                 "K3: 2.0\ncontrol_rate: 50.0\nxy_tolerance: 0.005\nyaw_tolerance: 0.02\n"
                                 "stopping_time: 0.05\nmax_wheel_speed: 6.0\nodom_timeout: 0.5\npatience: 5.0\n";
   EXPECT_EQ(parseEngineConfig({ robot_and_gains }, config), "");
+  EXPECT_FALSE(config.controller.turn_in_place) << "optional, off by default";
+  ASSERT_EQ(parseEngineConfig({ robot_and_gains, "turn_in_place: true" }, config), "");
+  EXPECT_TRUE(config.controller.turn_in_place);
+  const std::string not_bool = parseEngineConfig({ robot_and_gains, "turn_in_place: 0.5" }, config);
+  EXPECT_NE(not_bool.find("'turn_in_place' = '0.5' has the wrong type: expected true/false"), std::string::npos)
+      << not_bool;
   // A later document replaces a key, as a second YAML loaded into the namespace does.
   const std::string error = parseEngineConfig({ robot_and_gains, "K2: fast" }, config);
   EXPECT_NE(error.find("'K2'"), std::string::npos) << error;

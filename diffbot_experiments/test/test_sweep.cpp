@@ -242,6 +242,83 @@ TEST(SweepSpec, thePaperPointsAreOnTheShippedGridAndBehaveThereAsInTheExperiment
   }
 }
 
+/// The shipped default grid (5000 starts) with the shipped controller and `robot_yaml`, with
+/// turn_in_place as given.
+std::vector<BatchResult> defaultGridResults(const std::string& robot_yaml, bool turn_in_place,
+                                            std::vector<BatchRun>& runs)
+{
+  SweepSpec grid;
+  EXPECT_EQ(loadSweepSpec(DIFFBOT_DEFAULT_GRID_PATH, grid), "");
+  EngineConfig config;
+  EXPECT_EQ(loadEngineConfig({ DIFFBOT_CONTROLLER_YAML_PATH, robot_yaml }, config), "");
+  config.controller.turn_in_place = turn_in_place;
+  runs = grid.runs();
+  return runBatch(config, runs, 2);
+}
+
+/// A start on the goal's position with another heading: the law's weak spot.
+bool turnedOnTheGoal(const BatchRun& run)
+{
+  return std::hypot(run.start.x - run.goal.x, run.start.y - run.goal.y) < kSameStart &&
+         std::abs(std::remainder(run.start.yaw - run.goal.yaw, 2.0 * M_PI)) > kSameStart;
+}
+
+TEST(SweepPatience, everyStartOfTheDefaultGridIsReachedWithTheShippedPatience)
+{
+  // The patience aborts a goal whose Lyapunov function stops falling; the slowest converging starts
+  // (on the goal turned away, 12.3 s) must not be cut off by it.
+  std::vector<BatchRun> runs;
+  const std::vector<BatchResult> results = defaultGridResults(DIFFBOT_ROBOT_YAML_PATH, false, runs);
+  EngineConfig config;
+  ASSERT_EQ(loadEngineConfig({ DIFFBOT_CONTROLLER_YAML_PATH, DIFFBOT_ROBOT_YAML_PATH }, config), "");
+  size_t reached = 0;
+  double slowest = 0.0;
+  for (size_t i = 0; i < results.size(); ++i)
+  {
+    EXPECT_TRUE(results[i].summary.reached) << runs[i].name;
+    reached += results[i].summary.reached ? 1 : 0;
+    slowest = std::max(slowest, results[i].summary.time_to_reach);
+  }
+  EXPECT_EQ(reached, runs.size());
+  EXPECT_GT(slowest, 2.0 * config.controller.patience) << "no start slower than the patience: nothing was shown";
+}
+
+TEST(SweepTurnInPlace, theTurnedStartsOnTheGoalAreReachedWithinTwoSecondsForTheDefaultAndComAheadRobots)
+{
+  for (const std::string& robot : { std::string(DIFFBOT_ROBOT_YAML_PATH), std::string(DIFFBOT_COM_AHEAD_YAML_PATH) })
+  {
+    SCOPED_TRACE(robot);
+    std::vector<BatchRun> runs;
+    const std::vector<BatchResult> with = defaultGridResults(robot, true, runs);
+    size_t turned = 0;
+    size_t reached = 0;
+    for (size_t i = 0; i < runs.size(); ++i)
+    {
+      reached += with[i].summary.reached ? 1 : 0;
+      if (!turnedOnTheGoal(runs[i]))
+      {
+        continue;
+      }
+      ++turned;
+      EXPECT_TRUE(with[i].summary.reached) << runs[i].name;
+      EXPECT_LT(with[i].summary.time_to_reach, 2.0) << runs[i].name;
+      EXPECT_LT(with[i].summary.position_error, 0.005) << runs[i].name;
+    }
+    EXPECT_EQ(turned, 7u) << "the grid's 8 headings on the goal, less the goal's own";
+    EXPECT_EQ(reached, runs.size()) << "every start, with turn_in_place";
+  }
+  // Without it the robot with its centre of mass ahead reaches none of them: why the option exists.
+  std::vector<BatchRun> runs;
+  const std::vector<BatchResult> without = defaultGridResults(DIFFBOT_COM_AHEAD_YAML_PATH, false, runs);
+  for (size_t i = 0; i < runs.size(); ++i)
+  {
+    if (turnedOnTheGoal(runs[i]))
+    {
+      EXPECT_FALSE(without[i].summary.reached) << runs[i].name;
+    }
+  }
+}
+
 TEST(SweepSpec, rowsHaveTheHeadersColumns)
 {
   const auto columns = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
