@@ -178,7 +178,7 @@ def grid_map(rows, name, title, value, path, marks, cmap="viridis", discrete=Non
                  f"goal: red arrow; grey: not reached", fontsize=10)
     fig.savefig(path, dpi=90)
     plt.close(fig)
-    print(path)
+    print(f"plot_sweep: wrote {path}", file=sys.stderr)
 
 
 def paths_figure(rows, paths, name, path):
@@ -201,7 +201,7 @@ def paths_figure(rows, paths, name, path):
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
-    print(path)
+    print(f"plot_sweep: wrote {path}", file=sys.stderr)
 
 
 def main():

@@ -27,6 +27,23 @@ constexpr const char* kConfigGainSet = "config";
  * included; count 1 is min alone), or for a heading axis {count} alone (count headings evenly over
  * (-pi, pi], 0 among them when count is even).
  */
+/// Largest heading magnitude a grid takes [rad]: beyond a full turn each way the number is surely in
+/// degrees, a common slip (90 for a quarter turn).
+constexpr double kMaxHeadingMagnitude = 2.0 * M_PI;
+
+/// Empty when |yaw| <= kMaxHeadingMagnitude; otherwise the error naming `where`, with the hint.
+std::string checkHeading(double yaw, const std::string& where)
+{
+  if (std::abs(yaw) <= kMaxHeadingMagnitude)
+  {
+    return "";
+  }
+  std::ostringstream text;  // the hint to 6 digits: 1.5708, not every digit of the double
+  text << where << " = " << formatNumber(yaw) << " is outside [-2 pi, 2 pi]: headings are radians ("
+       << formatNumber(yaw) << " degrees would be " << yaw * M_PI / 180.0 << ")";
+  return text.str();
+}
+
 std::string readAxis(const YAML::Node& root, const std::string& key, bool heading, std::vector<double>& values)
 {
   const YAML::Node node = root[key];
@@ -249,7 +266,16 @@ std::string parseSweepSpec(const std::string& yaml_text, SweepSpec& spec)
   }
   if (error.empty())
   {
+    error = checkHeading(parsed.goal.yaw, "grid: goal.yaw");
+  }
+  if (error.empty())
+  {
     error = readAxis(root, "yaw", true, parsed.yaws);
+  }
+  for (size_t i = 0; error.empty() && i < parsed.yaws.size(); ++i)
+  {
+    error = checkHeading(parsed.yaws[i], "grid: yaw (value " + std::to_string(i + 1) + " of " +
+                                             std::to_string(parsed.yaws.size()) + ")");
   }
   if (error.empty())
   {

@@ -40,7 +40,8 @@ constexpr int kProgressPeriodMs = 200;
 constexpr const char* kUsage =
     "usage: sweep (--grid FILE | --scenario FILE) [--config ROBOT.yaml] [--controller FILE]\n"
     "             [--output DIR] [--threads N] [--paths] [--no-png] [--mark SCENARIO]\n"
-    "  --grid FILE        starts on a grid around a goal, gain sets (config/sweeps/*.yaml)\n"
+    "  --grid FILE        starts on a grid around a goal, gain sets; a bare name (default, gains)\n"
+    "                     is a shipped config/sweeps/ grid\n"
     "  --scenario FILE    a scenario's goals from its start instead (e.g. config/four_points.yaml: Fig. 6)\n"
     "  --config FILE      the robot (default: diffbot_description/config/diffbot.yaml)\n"
     "  --controller FILE  the controller's keys, loaded first (default: diffbot_control/config/posture_controller.yaml)\n"
@@ -192,6 +193,19 @@ std::string packageFile(const std::string& package, const std::string& relative)
   return path.empty() ? std::string() : path + "/" + relative;
 }
 
+/// A grid given by a bare name (no folder) that is no file here: the shipped config/sweeps/ one of
+/// that name, with ".yaml" added when it has no extension; otherwise the path as given.
+std::string gridPath(const std::string& given)
+{
+  if (given.find('/') != std::string::npos || std::filesystem::exists(given))
+  {
+    return given;
+  }
+  const std::string name = std::filesystem::path(given).has_extension() ? given : given + ".yaml";
+  const std::string shipped = packageFile("diffbot_experiments", "config/sweeps/" + name);
+  return !shipped.empty() && std::filesystem::exists(shipped) ? shipped : given;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -231,7 +245,7 @@ int main(int argc, char** argv)
   SweepSpec spec;
   if (!args.grid.empty())
   {
-    error = diffbot_experiments::loadSweepSpec(args.grid, spec);
+    error = diffbot_experiments::loadSweepSpec(gridPath(args.grid), spec);
   }
   else
   {

@@ -168,6 +168,19 @@ TEST(SweepSpec, errorsNameTheKeyAndTheValue)
             std::string::npos);
 }
 
+TEST(SweepSpec, aHeadingBeyondAFullTurnIsRefusedWithTheHintThatHeadingsAreRadians)
+{
+  const std::string list = errorOf(withLine("yaw", "yaw: [0.0, 90]"));
+  EXPECT_NE(list.find("grid: yaw (value 2 of 2) = 90 is outside [-2 pi, 2 pi]: headings are radians"), std::string::npos)
+      << list;
+  EXPECT_NE(list.find("90 degrees would be 1.5708"), std::string::npos) << list;
+  const std::string range = errorOf(withLine("yaw", "yaw: {min: -180, max: 180, count: 4}"));
+  EXPECT_NE(range.find("headings are radians"), std::string::npos) << range;
+  const std::string goal = errorOf(withLine("goal", "goal: {x: 1.0, y: -2.0, yaw: 45}"));
+  EXPECT_NE(goal.find("grid: goal.yaw = 45 is outside"), std::string::npos) << goal;
+  EXPECT_EQ(errorOf(withLine("yaw", "yaw: [-6.28, 6.28]")), "") << "a full turn each way is still a heading";
+}
+
 TEST(SweepSpec, everyShippedGridIsValid)
 {
   const std::filesystem::path folder = std::filesystem::path(DIFFBOT_DEFAULT_GRID_PATH).parent_path();
@@ -365,6 +378,8 @@ TEST(SweepTool, writesOneRowPerRunAndTheMaps)
   EXPECT_EQ(lineCount(csv), 1u + 2u * 3u * 2u * 4u);  // header + gain sets x xs x ys x headings
   EXPECT_NE(run.out.find("sweep: 48 runs (2 gain sets)"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("robot-s/s"), std::string::npos) << run.out;
+  EXPECT_EQ(lineCount(run.out), 1u) << "one line on stdout, the maps on stderr: " << run.out;
+  EXPECT_NE(run.err.find("plot_sweep: wrote " + output + "/fast_time_to_reach.png"), std::string::npos) << run.err;
   for (const char* set : { "fast", "slow" })
   {
     for (const char* map : { "_time_to_reach.png", "_path_length.png", "_reverse.png", "_failed.png" })
@@ -375,6 +390,27 @@ TEST(SweepTool, writesOneRowPerRunAndTheMaps)
     }
   }
   EXPECT_FALSE(std::filesystem::exists(output + "/paths.csv"));
+}
+
+TEST(SweepTool, aBareGridNameIsTheShippedGridOfThatName)
+{
+  TempDir dir("sweep_bare_name");
+  ASSERT_FALSE(dir.path().empty());
+  const std::string in_dir = "cd '" + dir.path() + "' && ";
+  const ToolRun shipped = runTool(in_dir + sweepCommand("--grid default --no-png --output shipped"), dir.path());
+  EXPECT_EQ(shipped.exit_code, 0) << shipped.err;
+  EXPECT_NE(shipped.out.find("sweep: 5000 runs (1 gain set)"), std::string::npos) << shipped.out;
+  // A file of that name where the tool runs comes first; a name that is neither fails naming it.
+  {
+    std::ofstream local(dir.path() + "/default.yaml");
+    local << withLine("x", "x: [0.1]");
+  }
+  const ToolRun here = runTool(in_dir + sweepCommand("--grid default.yaml --no-png --output here"), dir.path());
+  EXPECT_EQ(here.exit_code, 0) << here.err;
+  EXPECT_NE(here.out.find("sweep: 16 runs (2 gain sets)"), std::string::npos) << "the local file: " << here.out;
+  const ToolRun none = runTool(in_dir + sweepCommand("--grid no_such_grid --no-png"), dir.path());
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("no_such_grid"), std::string::npos) << none.err;
 }
 
 TEST(SweepTool, aScenarioWithPathsDrawsFigure6)
