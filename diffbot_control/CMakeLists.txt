@@ -89,16 +89,26 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   # The tests of "the default gains" read them from the file that defines them,
   # config/posture_controller.yaml, and the wheel geometry from the default robot's YAML,
-  # diffbot_bringup/config/diffbot.yaml (test/shipped_config.h, yaml-cpp). Only that file's path is
-  # used (a dependency on diffbot_bringup would be a cycle: it runs this package's node). In a
-  # workspace of diffbot_msgs and diffbot_control alone, the geometry comes from
+  # diffbot_description/config/diffbot.yaml (test/shipped_config.h, yaml-cpp), a test dependency.
+  # In a workspace of diffbot_msgs and diffbot_control alone, the geometry comes from
   # config/turtlebot3_burger.yaml, the same r and L.
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
   set(DIFFBOT_CONTROLLER_YAML "${PROJECT_SOURCE_DIR}/config/posture_controller.yaml")
-  set(DIFFBOT_SHIPPED_YAML "${CMAKE_SOURCE_DIR}/diffbot_bringup/config/diffbot.yaml")
-  set(DIFFBOT_DEFAULT_ROBOT_PRESENT 1)
-  if(NOT EXISTS "${DIFFBOT_SHIPPED_YAML}")
+  # diffbot_description and diffbot_sim are test dependencies: where the workspace holds them they
+  # must be found (otherwise a test would quietly use the Burger's file or be left out without a
+  # word); in a workspace of this package alone they are not there.
+  foreach(test_package diffbot_description diffbot_sim)
+    set(search QUIET)
+    if(test_package IN_LIST CATKIN_ORDERED_PACKAGES)
+      set(search REQUIRED)
+    endif()
+    find_package(${test_package} ${search})
+  endforeach()
+  if(diffbot_description_FOUND)
+    set(DIFFBOT_SHIPPED_YAML "${diffbot_description_CONFIG_DIR}/diffbot.yaml")
+    set(DIFFBOT_DEFAULT_ROBOT_PRESENT 1)
+  else()
     set(DIFFBOT_SHIPPED_YAML "${PROJECT_SOURCE_DIR}/config/turtlebot3_burger.yaml")
     set(DIFFBOT_DEFAULT_ROBOT_PRESENT 0)
   endif()
@@ -129,13 +139,6 @@ if(CATKIN_ENABLE_TESTING)
 
   # The law at control_rate on the dynamic model of diffbot_sim (eq 1-16), without ROS: only where
   # diffbot_sim is in the workspace (a test dependency; the controller itself does not need it).
-  # A diffbot_sim in the same workspace (${CMAKE_SOURCE_DIR} is its source space) must be found:
-  # otherwise this test would be left out without a word.
-  set(diffbot_sim_search QUIET)
-  if(EXISTS "${CMAKE_SOURCE_DIR}/diffbot_sim/package.xml")
-    set(diffbot_sim_search REQUIRED)
-  endif()
-  find_package(diffbot_sim ${diffbot_sim_search})
   if(diffbot_sim_FOUND)
     catkin_add_gtest(test_closed_loop_model test/test_closed_loop_model.cpp)
     target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_LIBRARIES}
