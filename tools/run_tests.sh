@@ -39,8 +39,8 @@ junit() {
 # expect_result <path relative to results>[#case] <label>
 expect_result() { printf '%s\t%s\n' "$1" "$2" >>"$expect"; }
 
-# 1. catkin_lint over every package folder (diffbot_msgs, diffbot_testing, diffbot_sim, diffbot_control,
-#    diffbot_bringup), one case.
+# 1. catkin_lint over every package folder (diffbot_msgs, diffbot_description, diffbot_testing,
+#    diffbot_sim, diffbot_control, diffbot_identification, diffbot_experiments, diffbot_bringup), one case.
 lint_log="$ws/catkin_lint.log"
 if catkin_lint -W2 --strict --explain "$root"/diffbot_* >"$lint_log" 2>&1; then
   junit lint/catkin_lint.xml catkin_lint all_packages passed "" ""
@@ -57,6 +57,22 @@ mkdir -p "$results/rosdep"
 /usr/bin/python3 "$root/tools/check_rosdep_keys.py" "$root" "${DIFFBOT_ROSDISTRO:-$root/../shared/rosdistro}" \
   "$results/rosdep/rosdep_keys.xml"
 expect_result rosdep/rosdep_keys.xml "rosdep keys"
+
+# 1b'. Every package depends only on those of its row of the layout (README.md), test dependencies
+#      aside: package.xml, CMakeLists paths, includes (tools/check_package_graph.py); one case. Its
+#      own test shows it catches each kind of violation on a copy with one injected.
+graph_log="$ws/check_package_graph.log"
+if /usr/bin/python3 "$root/tools/check_package_graph.py" "$root" >"$graph_log" 2>&1; then
+  junit layout/package_graph.xml layout package_graph passed "" ""
+else
+  junit layout/package_graph.xml layout package_graph failed "$(tail -n1 "$graph_log")" "$graph_log"
+fi
+tail -n1 "$graph_log"
+graph_tests="tools/check_package_graph.xml"
+mkdir -p "$results/tools"
+/usr/bin/python3 "$root/tools/test_check_package_graph.py" --gtest_output=xml:"$results/$graph_tests" \
+  >"$ws/check_package_graph_tests.log" 2>&1
+expect_result "$graph_tests" "tools/test_check_package_graph.py"
 
 # 1c. Every relative link and image of the Markdown files (README.md, docs/*.md, */README.md)
 #     names an existing file or folder; one case, written by the script itself.
