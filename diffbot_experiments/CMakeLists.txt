@@ -51,8 +51,7 @@ include_directories(SYSTEM ${YAML_CPP_INCLUDE_DIRS})
 # ROS-free part of the scenario runner: scenario YAML, goal and summary CSV files, summary metrics
 # (eq 2-3 and angle wrapping from the header-only diffbot_msgs/planar.h), the stamp-aligned row
 # recorder and the goal sequencing.
-add_library(${PROJECT_NAME}_scenario STATIC src/scenario_runner_core.cpp src/scenario_runner_recorder.cpp
-  src/scenario_runner_sequencer.cpp)
+add_library(${PROJECT_NAME}_scenario STATIC src/scenario.cpp src/scenario_recorder.cpp src/scenario_sequencer.cpp)
 target_link_libraries(${PROJECT_NAME}_scenario ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_scenario ${catkin_EXPORTED_TARGETS})
 

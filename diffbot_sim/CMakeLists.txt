@@ -64,7 +64,7 @@ add_library(${PROJECT_NAME}_core
 target_compile_options(${PROJECT_NAME}_core PRIVATE -fno-semantic-interposition)
 
 # Parameter reading from the ROS parameter server, shared by the nodes of every package.
-add_library(${PROJECT_NAME}_params src/param_reader.cpp)
+add_library(${PROJECT_NAME}_params src/read_model_params.cpp)
 target_link_libraries(${PROJECT_NAME}_params ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_params ${catkin_EXPORTED_TARGETS})
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "param_reader.h"
+#include "read_model_params.h"
 
 namespace diffbot_sim
 {

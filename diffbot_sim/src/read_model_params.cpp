@@ -1,4 +1,4 @@
-#include "param_reader.h"
+#include "read_model_params.h"
 
 namespace diffbot_sim
 {
