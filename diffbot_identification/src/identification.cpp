@@ -51,7 +51,7 @@ constexpr double kTimeEpsilon = 1.0e-9;
 constexpr double kNegligibleFraction = 1.0e-6;
 
 /// The state at a sample: its measured pose with the given velocities.
-ModelState stateAt(const Sample& s, double v, double omega)
+ModelState stateAt(const Measurement& s, double v, double omega)
 {
   ModelState state;
   state.x = s.x;
@@ -103,7 +103,7 @@ public:
   Problem(const RunData& data, double r, double track, const Options& options) :
     data_(data), r_(r), track_(track), options_(options)
   {
-    for (const Sample& s : data.samples)
+    for (const Measurement& s : data.samples)
     {
       const BodyVelocity wheels = bodyFromWheelSpeeds(s.wheels, r, track);
       // Odometry and wheel speeds are two measurements of v, omega: their mean has less noise
@@ -170,7 +170,7 @@ public:
       out[row + 1] = (omega_[k] - pred[k].state.omega) / sigma.omega;
       if (effort())
       {
-        const Sample& s = data_.samples[k];
+        const Measurement& s = data_.samples[k];
         out[row + 2] = (s.effort.right - r_ * gain * pred[k].forces.right) / sigma.effort;
         out[row + 3] = (s.effort.left - r_ * gain * pred[k].forces.left) / sigma.effort;
       }
@@ -447,7 +447,7 @@ Start equationErrorStart(const RunData& data, const Problem& problem, double r, 
   return start;
 }
 
-Eigen::VectorXd startVector(const Layout& l, const Groups& g, const Sample& first, double gain)
+Eigen::VectorXd startVector(const Layout& l, const Groups& g, const Measurement& first, double gain)
 {
   Eigen::VectorXd p(l.size);
   p[l.ln_a] = std::log(g.gain_over_mass);
@@ -566,7 +566,7 @@ std::string checkRun(const RunData& data, double r, double track, const Problem&
   }
   // Odometry against the wheel speeds through r and L: the least-squares ratio of the two.
   double sv = 0.0, svw = 0.0, sw = 0.0, sww = 0.0;
-  for (const Sample& s : data.samples)
+  for (const Measurement& s : data.samples)
   {
     const BodyVelocity wheels = bodyFromWheelSpeeds(s.wheels, r, track);
     sv += wheels.v * wheels.v;
@@ -669,7 +669,7 @@ std::vector<Prediction> replay(const ModelParams& params, const RunData& data, c
   }
   model.setWheelReferences(held);
   out.reserve(data.samples.size());
-  for (const Sample& sample : data.samples)
+  for (const Measurement& sample : data.samples)
   {
     while (t < sample.time - kTimeEpsilon)
     {
@@ -1014,13 +1014,13 @@ Validation validate(const ModelParams& params, const RunData& data, double max_s
   {
     return out;
   }
-  const Sample& first = data.samples.front();
+  const Measurement& first = data.samples.front();
   out.predicted = replay(params, data, stateAt(first, first.v, first.omega), max_step);
   double sv = 0.0;
   double sw = 0.0;
   for (size_t k = 0; k < data.samples.size(); ++k)
   {
-    const Sample& s = data.samples[k];
+    const Measurement& s = data.samples[k];
     const ModelState& p = out.predicted[k].state;
     sv += std::pow(s.v - p.v, 2);
     sw += std::pow(s.omega - p.omega, 2);
@@ -1036,7 +1036,7 @@ Validation validate(const ModelParams& params, const RunData& data, double max_s
   const double n = static_cast<double>(data.samples.size());
   out.rms_v = std::sqrt(sv / n);
   out.rms_omega = std::sqrt(sw / n);
-  const Sample& last = data.samples.back();
+  const Measurement& last = data.samples.back();
   const ModelState& lp = out.predicted.back().state;
   out.final_position_error = std::hypot(last.x - lp.x, last.y - lp.y);
   out.final_yaw_error = std::abs(wrapAngle(last.yaw - lp.phi));

@@ -33,7 +33,7 @@ struct Reference
 };
 
 /// \brief One measurement instant: odometry and the wheel joints at the same time.
-struct Sample
+struct Measurement
 {
   double time = 0.0;    ///< [s]
   double v = 0.0;       ///< odometry linear velocity, base frame [m/s]
@@ -49,7 +49,7 @@ struct Sample
 struct RunData
 {
   std::vector<Reference> references;
-  std::vector<Sample> samples;
+  std::vector<Measurement> samples;
   bool has_effort = false;  ///< true when every sample's effort is a measurement
 };
 

@@ -110,7 +110,7 @@ inline identification::RunData simulateRun(const ModelParams& truth, const RunSp
   for (int k = 0; k <= samples; ++k)
   {
     const double t = k * spec.sample_period;
-    identification::Sample s;
+    identification::Measurement s;
     const ModelState& st = model.state();
     s.time = t;
     s.v = st.v;

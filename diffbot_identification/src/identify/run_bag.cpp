@@ -102,7 +102,7 @@ BagRun readRunBag(const std::string& path, const BagTopics& topics, double r, do
   }
   run.reference_topic = wheel_cmd ? topics.wheel_cmd : topics.cmd_vel;
 
-  std::vector<Sample> odom;
+  std::vector<Measurement> odom;
   std::vector<JointSample> joints;
   std::vector<Reference> refs;
   rosbag::View view(bag, rosbag::TopicQuery({ topics.odom, topics.joint_states, run.reference_topic }));
@@ -111,7 +111,7 @@ BagRun readRunBag(const std::string& path, const BagTopics& topics, double r, do
     if (m.getTopic() == topics.odom)
     {
       const auto o = m.instantiate<nav_msgs::Odometry>();
-      Sample s;
+      Measurement s;
       s.time = stampOr(o->header.stamp, m.getTime());
       s.v = o->twist.twist.linear.x;
       s.omega = o->twist.twist.angular.z;
@@ -176,7 +176,7 @@ BagRun readRunBag(const std::string& path, const BagTopics& topics, double r, do
   const double end = std::min(joints.back().time, refs.back().time + kReferenceHold);
   bool effort = true;
   size_t j = 0;
-  for (Sample s : odom)
+  for (Measurement s : odom)
   {
     if (s.time < joints.front().time || s.time > end)
     {

@@ -41,7 +41,7 @@ bool writeCsv(const std::string& path, const RunData& data, const Validation& v)
   out.precision(9);
   for (size_t k = 0; k < data.samples.size(); ++k)
   {
-    const Sample& s = data.samples[k];
+    const Measurement& s = data.samples[k];
     const auto& p = v.predicted[k].state;
     out << s.time << ',' << s.v << ',' << p.v << ',' << s.omega << ',' << p.omega << ',' << s.x << ',' << s.y << ','
         << p.x << ',' << p.y << ',' << s.yaw << ',' << p.phi << '\n';
