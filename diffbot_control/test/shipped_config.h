@@ -5,9 +5,9 @@
 // a copy that drifts:
 // - diffbot_control/config/posture_controller.yaml: gains, tolerances, timing
 //   (DIFFBOT_CONTROLLER_YAML_PATH from CMake; $DIFFBOT_CONTROLLER_YAML overrides it);
-// - the robot's YAML, diffbot_bringup/config/diffbot.yaml: wheel geometry and max_wheel_speed
+// - the robot's YAML, diffbot_description/config/diffbot.yaml: wheel geometry and max_wheel_speed
 //   (DIFFBOT_YAML_PATH from CMake; $DIFFBOT_YAML overrides it, as in
-//   diffbot_bringup/test/test_description_urdf.cpp).
+//   diffbot_description/test/test_description_urdf.cpp).
 // ROS-free (yaml-cpp only).
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // One source for each default: the values in code (PostureGains, ControllerParams and the
 // dynamic_reconfigure defaults of cfg/PostureController.cfg) agree with the YAML files the launch
 // files load (config/posture_controller.yaml; the wheel geometry and max_wheel_speed of the default
-// robot's YAML, diffbot_bringup/config/diffbot.yaml). A default changed in one place and not the
-// other fails here. In a workspace without diffbot_bringup (the controller alone) the robot's
+// robot's YAML, diffbot_description/config/diffbot.yaml). A default changed in one place and not the
+// other fails here. In a workspace without diffbot_description (the controller alone) the robot's
 // defaults have no file to agree with: that case is skipped, saying so.
 
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include "shipped_config.h"
 
 #ifndef DIFFBOT_DEFAULT_ROBOT_PRESENT
-#error "DIFFBOT_DEFAULT_ROBOT_PRESENT (1 when diffbot_bringup/config/diffbot.yaml is in the workspace) must be defined"
+#error "DIFFBOT_DEFAULT_ROBOT_PRESENT (1 when diffbot_description/config/diffbot.yaml is in the workspace) must be defined"
 #endif
 
 namespace diffbot_control
@@ -61,7 +61,7 @@ TEST(Defaults, RobotDefaultsInCodeAreTheDefaultRobots)
 {
   if (!DIFFBOT_DEFAULT_ROBOT_PRESENT)
   {
-    GTEST_SKIP() << "diffbot_bringup/config/diffbot.yaml is not in this workspace (the controller alone)";
+    GTEST_SKIP() << "diffbot_description/config/diffbot.yaml is not in this workspace (the controller alone)";
   }
   const ControllerParams code;
   EXPECT_EQ(code.wheel_radius, shipped().wheel_radius);
