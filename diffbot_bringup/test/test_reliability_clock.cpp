@@ -3,11 +3,11 @@
 //
 // ClockStart (reliability_clock_start.test, the follower simulator and the posture controller):
 // before the first /clock, nothing is published on odom, joint_states or wheel_cmd and both nodes
-// stay alive; a goal sent then is accepted; after the first /clock at kFirstClock, the first
-// odometry is stamped within one odom period of it, the controller's first tick within one control
-// period of it, and the first wheel_cmd (driving to that goal: the controller commands only while
-// a goal is driven) within one control period after the first odometry (the controller commands
-// nothing before it has odometry, by design: PostureController::publishControl).
+// stay alive; a goal sent then is refused (no odometry: a goal is not kept for a robot that is not
+// there) and not driven later; after the first /clock at kFirstClock, the first odometry is
+// stamped within one odom period of it, the controller's first tick within one control period of
+// it, and a goal sent then has its first wheel_cmd within one control period of its acceptance
+// (the controller commands only while a goal is driven).
 //
 // FollowerJump (reliability_clock_jump.test, the follower simulator alone): the clock runs, then
 // jumps back by 100 s; odometry and TF resume on the new timeline within two odom periods of sim
@@ -29,6 +29,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -210,22 +211,32 @@ TEST_F(ClockStart, NothingBeforeTheFirstClockThenBothNodesStartWithinOnePeriod)
   EXPECT_EQ(wheel_.count(), 0u) << "a wheel command before the first /clock";
   ASSERT_TRUE(nodesUp()) << "a node died while waiting for /clock";
 
-  // A goal, so that commands are due once odometry comes (idle, the controller is quiet). Through
-  // the action (a topic goal is forwarded at a control tick, and there is none before /clock).
-  // Latched: it reaches the controller whenever the connection is up. Accepted before the first /clock.
+  // A goal before the first /clock (and odometry): refused, as every goal for a robot that is not
+  // there (goal_safety). Through the action (a topic goal is forwarded at a control tick, and there
+  // is none before /clock); latched, so it reaches the controller whenever the connection is up.
+  // Its end comes on a wall timer: no clock is needed for it.
   ros::Publisher goal_pub = nh_.advertise<diffbot_msgs::GoToPoseActionGoal>("go_to_pose/goal", 1, true);
-  diffbot_msgs::GoToPoseActionGoal goal;
-  goal.goal_id.id = "clock_start";
-  goal.goal.target_pose = diffbot_testing::makeGoal(kGoalDistance, 0.0);
-  goal_pub.publish(goal);
-  ASSERT_TRUE(waitFor(
-      [&] {
-        const auto status = action_status_.get();
-        return status && !status->status_list.empty() &&
-               status->status_list.back().status == actionlib_msgs::GoalStatus::ACTIVE;
-      },
-      kWallTimeout))
-      << "the goal was not accepted before the first /clock";
+  const auto goalStatus = [&](const std::string& id) {
+    const auto status = action_status_.get();
+    if (status)
+    {
+      for (const actionlib_msgs::GoalStatus& goal_status : status->status_list)
+      {
+        if (goal_status.goal_id.id == id)
+        {
+          return static_cast<int>(goal_status.status);
+        }
+      }
+    }
+    return -1;
+  };
+  diffbot_msgs::GoToPoseActionGoal early;
+  early.goal_id.id = "before_the_clock";
+  early.goal.target_pose = diffbot_testing::makeGoal(kGoalDistance, 0.0);
+  goal_pub.publish(early);
+  ASSERT_TRUE(waitFor([&] { return goalStatus(early.goal_id.id) == actionlib_msgs::GoalStatus::ABORTED; },
+                      kWallTimeout))
+      << "the goal before the first /clock was not refused";
   EXPECT_EQ(wheel_.count(), 0u) << "a wheel command before the first /clock and odometry";
 
   // The first /clock, then 1 ms steps. At every odom (control) period the clock is held until the
@@ -233,45 +244,67 @@ TEST_F(ClockStart, NothingBeforeTheFirstClockThenBothNodesStartWithinOnePeriod)
   const int64_t t0 = nsFromSeconds(kFirstClock);
   const int64_t odom_period = nsFromSeconds(1.0 / odom_rate_);
   const int64_t control_period = nsFromSeconds(1.0 / control_rate_);
-  const int64_t end = t0 + nsFromSeconds(kStartSpan);
+  const auto runClockUntil = [&](int64_t end, const std::function<bool()>& done) {
+    while (ros::ok() && clock_.ns() <= end && !done())
+    {
+      const ros::Time now = timeFromNs(clock_.ns());
+      if ((clock_.ns() - t0) % odom_period == 0)
+      {
+        waitFor([&] { return !odom_stamps_.empty() && odom_stamps_.back() >= now; }, kStepWait);
+      }
+      if ((clock_.ns() - t0) % control_period == 0)
+      {
+        waitFor([&] { return !state_stamps_.empty() && state_stamps_.back() >= now; }, kStepWait);
+      }
+      if (done())
+      {
+        break;
+      }
+      clock_.step();
+    }
+  };
   clock_.set(t0);
-  while (ros::ok() && clock_.ns() <= end)
-  {
-    const ros::Time now = timeFromNs(clock_.ns());
-    if ((clock_.ns() - t0) % odom_period == 0)
-    {
-      waitFor([&] { return !odom_stamps_.empty() && odom_stamps_.back() >= now; }, kStepWait);
-    }
-    if ((clock_.ns() - t0) % control_period == 0)
-    {
-      waitFor([&] { return !state_stamps_.empty() && state_stamps_.back() >= now; }, kStepWait);
-    }
-    if (!wheel_stamps_.empty() && !odom_stamps_.empty() && !state_stamps_.empty())
-    {
-      break;
-    }
-    clock_.step();
-  }
+  const auto controllerHasOdometry = [&] {
+    const auto state = state_.get();
+    return state && state->status != diffbot_msgs::ControllerState::ODOM_TIMEOUT;
+  };
+  // Until the controller has ticked with odometry (its first tick may come before the first odometry).
+  runClockUntil(t0 + nsFromSeconds(kStartSpan),
+                [&] { return !odom_stamps_.empty() && !state_stamps_.empty() && controllerHasOdometry(); });
 
   const ros::Time first_clock = timeFromNs(t0);
   ASSERT_FALSE(odom_stamps_.empty()) << "no odometry after the first /clock";
   ASSERT_FALSE(state_stamps_.empty()) << "no controller tick after the first /clock";
-  ASSERT_FALSE(wheel_stamps_.empty()) << "no wheel_cmd after the first /clock";
+  EXPECT_TRUE(wheel_stamps_.empty()) << "the refused goal was driven once odometry came";
   const double odom_delay = (odom_stamps_.front() - first_clock).toSec();
   const double state_delay = (state_stamps_.front() - first_clock).toSec();
-  const double wheel_after_odom = (wheel_stamps_.front() - odom_stamps_.front()).toSec();
+
+  // Now a goal (idle, the controller is quiet: a goal makes commands due). The clock is held until
+  // it is accepted, so its first command is due at the next control tick whatever the machine.
+  ASSERT_TRUE(controllerHasOdometry()) << "the controller has no odometry";
+  diffbot_msgs::GoToPoseActionGoal goal;
+  goal.goal_id.id = "clock_start";
+  goal.goal.target_pose = diffbot_testing::makeGoal(kGoalDistance, 0.0);
+  goal_pub.publish(goal);
+  ASSERT_TRUE(waitFor([&] { return goalStatus(goal.goal_id.id) == actionlib_msgs::GoalStatus::ACTIVE; },
+                      kWallTimeout))
+      << "the goal was not accepted";
+  const ros::Time accepted = timeFromNs(clock_.ns());
+  runClockUntil(clock_.ns() + nsFromSeconds(kStartSpan), [&] { return !wheel_stamps_.empty(); });
+  ASSERT_FALSE(wheel_stamps_.empty()) << "no wheel_cmd after the goal";
+  const double wheel_after_goal = (wheel_stamps_.front() - accepted).toSec();
   RecordProperty("first_odom_after_first_clock_s", std::to_string(odom_delay));
   RecordProperty("first_tick_after_first_clock_s", std::to_string(state_delay));
-  RecordProperty("first_wheel_cmd_after_first_odom_s", std::to_string(wheel_after_odom));
+  RecordProperty("first_wheel_cmd_after_goal_s", std::to_string(wheel_after_goal));
   std::cout << "first odom " << odom_delay << " s, first controller tick " << state_delay
-            << " s after the first /clock; first wheel_cmd " << wheel_after_odom << " s after the first odom\n";
+            << " s after the first /clock; first wheel_cmd " << wheel_after_goal << " s after the goal\n";
   EXPECT_GE(odom_delay, 0.0);
   EXPECT_LE(odom_delay, 1.0 / odom_rate_ + kTimeSlack) << "first odometry later than one odom period after the first /clock";
   EXPECT_GE(state_delay, 0.0);
   EXPECT_LE(state_delay, 1.0 / control_rate_ + kTimeSlack) << "first control tick later than one control period";
-  EXPECT_GE(wheel_after_odom, 0.0) << "a wheel command before the first odometry";
-  EXPECT_LE(wheel_after_odom, 1.0 / control_rate_ + kTimeSlack)
-      << "first wheel_cmd later than one control period after the first odometry";
+  EXPECT_GE(wheel_after_goal, 0.0) << "a wheel command stamped before the goal";
+  EXPECT_LE(wheel_after_goal, 1.0 / control_rate_ + kTimeSlack)
+      << "first wheel_cmd later than one control period after the goal";
   EXPECT_TRUE(wheels_finite_);
   EXPECT_TRUE(nodesUp()) << "a node died after the first /clock";
 }
