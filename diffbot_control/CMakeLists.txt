@@ -115,7 +115,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Unit tests of the law (no ROS master).
   catkin_add_gtest(test_posture_law test/test_posture_law.cpp)
-  target_link_libraries(test_posture_law ${PROJECT_NAME}_core ${YAML_CPP_LIBRARIES})
+  target_link_libraries(test_posture_law ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
   target_include_directories(test_posture_law SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS})
   target_compile_definitions(test_posture_law PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"
     DIFFBOT_CONTROLLER_YAML_PATH="${DIFFBOT_CONTROLLER_YAML}")
@@ -141,7 +141,7 @@ if(CATKIN_ENABLE_TESTING)
   # diffbot_sim is in the workspace (a test dependency; the controller itself does not need it).
   if(diffbot_sim_FOUND)
     catkin_add_gtest(test_closed_loop_model test/test_closed_loop_model.cpp)
-    target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_LIBRARIES}
+    target_link_libraries(test_closed_loop_model ${PROJECT_NAME}_core ${diffbot_sim_LIBRARIES} ${catkin_LIBRARIES}
       ${YAML_CPP_LIBRARIES})
     target_include_directories(test_closed_loop_model SYSTEM PRIVATE ${YAML_CPP_INCLUDE_DIRS} ${diffbot_sim_INCLUDE_DIRS})
     target_compile_definitions(test_closed_loop_model PRIVATE DIFFBOT_YAML_PATH="${DIFFBOT_SHIPPED_YAML}"

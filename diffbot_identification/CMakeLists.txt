@@ -44,9 +44,10 @@ include_directories(SYSTEM ${YAML_CPP_INCLUDE_DIRS})
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
 
 # Excitation (issue 12, diffbot_bringup's launch/excite.launch, docs/IDENTIFY.md).
-# ROS-free: the robot file and the excitation profile (include/diffbot_identification/excitation.h).
+# The excitation profile (include/diffbot_identification/excitation.h), computed from a robot file
+# read by diffbot_sim's loader (diffbot_sim/robot_file.h).
 add_library(${PROJECT_NAME}_excitation STATIC src/excitation.cpp)
-target_link_libraries(${PROJECT_NAME}_excitation ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_excitation ${catkin_EXPORTED_TARGETS})
 # The driver node: the profile in lockstep with the simulator, or paced on a real robot in a box;
 # it records the run (rosbag).
@@ -61,7 +62,7 @@ add_dependencies(${PROJECT_NAME}_fit ${catkin_EXPORTED_TARGETS})
 
 # Identification tools (docs/IDENTIFY.md): a run's bag and robot files (rosbag, yaml-cpp), then
 # `identify` (fit the parameter groups, write a robot file) and `validate` (replay, prediction error).
-add_library(${PROJECT_NAME}_identify STATIC src/identify/robot_file.cpp src/identify/run_bag.cpp)
+add_library(${PROJECT_NAME}_identify STATIC src/identify/run_bag.cpp src/identify/write_robot_file.cpp)
 target_link_libraries(${PROJECT_NAME}_identify ${PROJECT_NAME}_fit ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_identify ${catkin_EXPORTED_TARGETS})
 add_executable(${PROJECT_NAME}_identify_tool src/identify/identify.cpp)

@@ -13,6 +13,9 @@
   <depend>std_msgs</depend>
   <build_export_depend>roscpp</build_export_depend>
   <build_export_depend>xmlrpcpp</build_export_depend>
+  <build_export_depend>yaml-cpp</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
+  <test_depend>roscpp</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>yaml-cpp</test_depend>
 </package>

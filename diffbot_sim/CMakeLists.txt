@@ -24,10 +24,15 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
 )
 find_package(Eigen3 REQUIRED)
+# The robot file read without a parameter server (src/robot_file.cpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core  # the ROS-free model library alone; the node's libraries are its own
+  # The ROS-free model library, and the robot's keys read from the server or a robot file; the
+  # node's libraries are its own.
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_robot_file
   CATKIN_DEPENDS
     diagnostic_msgs
     diagnostic_updater
@@ -63,10 +68,12 @@ add_library(${PROJECT_NAME}_core
 # would each call the exported body-rate and traction functions. We do not interpose them.
 target_compile_options(${PROJECT_NAME}_core PRIVATE -fno-semantic-interposition)
 
-# Parameter reading from the ROS parameter server, shared by the nodes of every package.
-add_library(${PROJECT_NAME}_params src/read_model_params.cpp)
-target_link_libraries(${PROJECT_NAME}_params ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_params ${catkin_EXPORTED_TARGETS})
+# The robot's keys (include/diffbot_sim/robot_file.h): from the parameter server for the node, from
+# a robot file for the excitation, identify, the batch engine and the tests, by the same reader.
+add_library(${PROJECT_NAME}_robot_file src/robot_file.cpp)
+target_include_directories(${PROJECT_NAME}_robot_file PRIVATE ${YAML_CPP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_robot_file ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_robot_file ${catkin_EXPORTED_TARGETS})
 
 # The ROS interface (one robot or a fleet) and its nodelet; the node executable links the same library.
 add_library(${PROJECT_NAME}_nodelet
@@ -74,7 +81,7 @@ add_library(${PROJECT_NAME}_nodelet
   src/sim_nodelet.cpp
   src/sim_robot.cpp
 )
-target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${PROJECT_NAME}_params ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${PROJECT_NAME}_robot_file ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 add_executable(${PROJECT_NAME}_node src/${PROJECT_NAME}_node.cpp)
@@ -88,7 +95,7 @@ add_executable(rtf_meter src/tools/rtf_meter.cpp)
 target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_params ping_pong rtf_meter
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_robot_file ping_pong rtf_meter
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -25,6 +25,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>yaml-cpp</depend>
   <test_depend>diffbot_description</test_depend>
   <test_depend>diffbot_testing</test_depend>
   <test_depend>robot_state_publisher</test_depend>

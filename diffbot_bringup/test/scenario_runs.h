@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -151,11 +152,49 @@ inline std::vector<std::string> resultDifferences(const std::string& first, cons
   return differences;
 }
 
+/// Lines of a failed run's log that RunResult::describe() quotes [lines].
+constexpr std::size_t kLogTailLines = 40;
+
 /// What a run of four_points.launch returned.
 struct RunResult
 {
   bool completed = false;  ///< roslaunch exited by itself before the wall deadline
   int status = -1;         ///< std::system's status
+  double wall_time = 0.0;  ///< how long the roslaunch ran [s, wall]
+  std::string log;         ///< the file that took roslaunch's output
+
+  /// How the run ended, and for one that did not complete the last lines of its log (the CI
+  /// machine's files are gone when its report is read).
+  std::string describe() const
+  {
+    std::ostringstream text;
+    text << "roslaunch ran " << wall_time << " s (wall), ";
+    if (WIFEXITED(status))
+    {
+      text << "exit status " << WEXITSTATUS(status) << (completed ? "" : " (timeout's: the deadline passed)");
+    }
+    else
+    {
+      text << "std::system status " << status;
+    }
+    text << "; log " << log;
+    if (!completed)
+    {
+      std::ifstream in(log);
+      std::vector<std::string> lines;
+      for (std::string line; std::getline(in, line);)
+      {
+        lines.push_back(line);
+      }
+      const std::size_t first = lines.size() > kLogTailLines ? lines.size() - kLogTailLines : 0;
+      text << ", its last " << (lines.size() - first) << " lines:";
+      for (std::size_t i = first; i < lines.size(); ++i)
+      {
+        text << "\n  " << lines[i];
+      }
+    }
+    return text.str();
+  }
 };
 
 /**
@@ -170,6 +209,7 @@ inline RunResult runFourPoints(const std::string& ns, const std::string& results
                                double timeout)
 {
   RunResult result;
+  result.log = log;
   std::error_code ec;
   std::filesystem::create_directories(results_dir, ec);
   const int port = freePort();
@@ -183,7 +223,9 @@ inline RunResult runFourPoints(const std::string& ns, const std::string& results
       std::to_string(port) + " diffbot_bringup four_points.launch ns:=" + ns + " lockstep:=true " +
       "realtime_factor:=0 rviz:=false record:=false required:=true results_dir:=" + results_dir + " > " + log +
       " 2>&1";
+  const auto begin = std::chrono::steady_clock::now();
   result.status = std::system(command.c_str());
+  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   result.completed = WIFEXITED(result.status) && WEXITSTATUS(result.status) != 124 && WEXITSTATUS(result.status) != 137;
   return result;
 }

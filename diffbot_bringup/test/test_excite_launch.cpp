@@ -76,8 +76,8 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
 {
   const Params p = readParams();
   ASSERT_FALSE(p.config.empty()) << "~config not set";
-  diffbot_identification::RobotFile robot;
-  ASSERT_EQ("", diffbot_identification::loadRobotFile(p.config, robot));
+  diffbot_sim::RobotFile robot;
+  ASSERT_EQ("", diffbot_sim::loadRobotFile(p.config, robot));
   const diffbot_identification::ExcitationProfile profile(robot, diffbot_identification::ExcitationOptions());
   const double period = diffbot_identification::ExcitationOptions().control_period;
 

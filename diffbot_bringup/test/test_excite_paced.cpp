@@ -36,8 +36,8 @@ TEST(ExcitePaced, DrivesTheProfileInTheBoxAndClosesTheBag)
   ASSERT_TRUE(pnh.getParam("bag", bag_path));
   ASSERT_TRUE(pnh.getParam("box", box));
   pnh.getParam("timeout", timeout);
-  diffbot_identification::RobotFile robot;
-  ASSERT_EQ("", diffbot_identification::loadRobotFile(config, robot));
+  diffbot_sim::RobotFile robot;
+  ASSERT_EQ("", diffbot_sim::loadRobotFile(config, robot));
   diffbot_identification::ExcitationOptions options;
   options.box_half_size = box;
   const diffbot_identification::ExcitationProfile profile(robot, options);

@@ -56,11 +56,10 @@ protected:
   {
     const std::string dir = base_dir_ + "/run" + std::to_string(index);
     const std::string log = base_dir_ + "/run" + std::to_string(index) + ".log";
-    const auto begin = std::chrono::steady_clock::now();
     const diffbot_test::RunResult result = diffbot_test::runFourPoints("lockstep_repeat", dir, log, run_timeout_);
-    wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    wall_time = result.wall_time;
     EXPECT_TRUE(result.completed) << "run " << index << " did not complete within " << run_timeout_
-                                  << " s (wall) (log: " << log << ")";
+                                  << " s (wall): " << result.describe();
     return dir;
   }
 

@@ -105,6 +105,7 @@ protected:
 
   void TearDown() override
   {
+    unparkController();
     continueController();
     spinner_.stop();
   }
@@ -156,6 +157,26 @@ protected:
     }
   }
 
+  /// SIGSTOP to the controller once its run is over: the simulator then waits for its commands,
+  /// and the two cores are left to the reference run instead of an idle system's full-speed lockstep.
+  void parkController()
+  {
+    if (controller_pid_ > 0 && !parked_)
+    {
+      EXPECT_EQ(::kill(controller_pid_, SIGSTOP), 0) << "SIGSTOP to pid " << controller_pid_;
+      parked_ = true;
+    }
+  }
+
+  void unparkController()
+  {
+    if (parked_)
+    {
+      EXPECT_EQ(::kill(controller_pid_, SIGCONT), 0) << "SIGCONT to pid " << controller_pid_;
+      parked_ = false;
+    }
+  }
+
   static constexpr uint32_t kQueue = 10000;  ///< subscriber queues [messages]
 
   ros::NodeHandle nh_;
@@ -177,6 +198,7 @@ protected:
   std::atomic<int> controller_pid_{ 0 };
   std::atomic<bool> stopped_{ false };
   std::atomic<bool> continued_{ false };
+  bool parked_ = false;  ///< stopped by parkController() (the test thread only)
   std::atomic<bool> seen_goal_before_stop_{ false };
   std::atomic<bool> stall_reported_{ false };
 };
@@ -245,10 +267,12 @@ TEST_F(LockstepStall, ResultsAreBitIdenticalToAnUndisturbedRun)
   }
 
   // ... and wrote the same bytes as an undisturbed run.
+  parkController();
   const std::string reference = results_dir_ + "_reference";
   const diffbot_test::RunResult result =
       diffbot_test::runFourPoints(ros::this_node::getNamespace(), reference, reference + ".log", run_timeout_);
-  ASSERT_TRUE(result.completed) << "the reference run did not complete (log: " << reference << ".log)";
+  unparkController();
+  ASSERT_TRUE(result.completed) << "the reference run did not complete: " << result.describe();
   for (const std::string& difference : diffbot_test::resultDifferences(reference, results_dir_))
   {
     ADD_FAILURE() << difference;

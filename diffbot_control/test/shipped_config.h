@@ -8,10 +8,11 @@
 // - the robot's YAML, diffbot_description/config/diffbot.yaml: wheel geometry and max_wheel_speed
 //   (DIFFBOT_YAML_PATH from CMake; $DIFFBOT_YAML overrides it, as in
 //   diffbot_description/test/test_description_urdf.cpp).
-// ROS-free (yaml-cpp only).
+// Read with the nodes' ParamReader rules on the files' keys (diffbot_msgs/yaml_params.h); no ROS master.
 
+#include <diffbot_msgs/param_reader.h>
+#include <diffbot_msgs/yaml_params.h>
 #include <gtest/gtest.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
 #include <string>
@@ -51,40 +52,10 @@ inline std::string controllerYamlPath()
   return envOr("DIFFBOT_CONTROLLER_YAML", DIFFBOT_CONTROLLER_YAML_PATH);
 }
 
-/**
- * \brief Reads numeric keys of a YAML file.
- * \param path the file
- * \param keys each key with the variable it sets
- * \return empty on success, otherwise one line naming the file and the first missing or non-numeric key
- */
-inline std::string readYamlNumbers(const std::string& path, const std::vector<std::pair<const char*, double*>>& keys)
+/// \brief The keys of one YAML file as a node reads them from the parameter server (yaml_params.h).
+inline std::string readYamlKeys(const std::string& path, XmlRpc::XmlRpcValue& keys)
 {
-  YAML::Node root;
-  try
-  {
-    root = YAML::LoadFile(path);
-  }
-  catch (const YAML::Exception& e)
-  {
-    return "cannot read " + path + ": " + e.what();
-  }
-  for (const auto& [key, value] : keys)
-  {
-    const YAML::Node node = root[key];
-    if (!node || !node.IsScalar())
-    {
-      return std::string("key '") + key + "' missing in " + path;
-    }
-    try
-    {
-      *value = node.as<double>();
-    }
-    catch (const YAML::BadConversion&)
-    {
-      return std::string("key '") + key + "' = '" + node.Scalar() + "' is not a number in " + path;
-    }
-  }
-  return {};
+  return diffbot_msgs::loadYamlKeys({ path }, keys);
 }
 
 /// \brief What the two files ship for the controller.
@@ -94,34 +65,46 @@ struct ShippedConfig
   ControllerParams controller;  ///< K1, K2, K3, control_rate, tolerances, stopping_time, limits, r, L
 };
 
-/// \brief Reads both files; a missing or non-numeric key is reported in ShippedConfig::error.
+/// Keys the tests take from the robot's YAML: its wheel geometry and wheel-speed limit. Its other
+/// keys (in a workspace without diffbot_description, the Burger's velocity limits and
+/// stopping_time) stay out: the tests are of the default robot with the shipped controller.
+constexpr const char* kRobotKeys[] = { "wheel_radius", "wheel_separation", "max_wheel_speed" };
+
+/**
+ * \brief Reads both files with the node's key table and rules (readControllerKeys on a
+ *        ParamReader); a missing or bad key is reported in ShippedConfig::error.
+ */
 inline ShippedConfig loadShippedConfig()
 {
   ShippedConfig config;
+  XmlRpc::XmlRpcValue keys;
+  XmlRpc::XmlRpcValue robot;
+  config.error = readYamlKeys(controllerYamlPath(), keys);
+  if (config.error.empty())
+  {
+    config.error = readYamlKeys(shippedYamlPath(), robot);
+  }
+  if (!config.error.empty())
+  {
+    return config;
+  }
+  for (const char* key : kRobotKeys)
+  {
+    if (robot.hasMember(key))
+    {
+      keys[key] = robot[key];
+    }
+  }
+  diffbot_msgs::ParamReader reader(keys);
   ControllerParams& c = config.controller;
-  config.error = readYamlNumbers(controllerYamlPath(), {
-                                                           { "K1", &c.gains.k1 },
-                                                           { "K2", &c.gains.k2 },
-                                                           { "K3", &c.gains.k3 },
-                                                           { "control_rate", &c.control_rate },
-                                                           { "xy_tolerance", &c.xy_tolerance },
-                                                           { "yaw_tolerance", &c.yaw_tolerance },
-                                                           { "stopping_time", &c.stopping_time },
-                                                           { "odom_timeout", &c.odom_timeout },
-                                                           { "patience", &c.patience },
-                                                       });
-  if (config.error.empty())
+  readControllerKeys(reader, c);
+  reader.readDouble("wheel_radius", c.wheel_radius);
+  reader.readDouble("wheel_separation", c.wheel_separation);
+  if (reader.ok())
   {
-    config.error = readYamlNumbers(shippedYamlPath(), {
-                                                          { "wheel_radius", &c.wheel_radius },
-                                                          { "wheel_separation", &c.wheel_separation },
-                                                          { "max_wheel_speed", &c.limits.max_wheel_speed },
-                                                      });
+    reader.fail(c.validate());
   }
-  if (config.error.empty())
-  {
-    config.error = c.validate();
-  }
+  config.error = reader.error();
   return config;
 }
 

@@ -14,6 +14,7 @@
 #include "diffbot_control/controller_params.h"
 #include "diffbot_control/posture_law.h"
 #include "diffbot_sim/diff_drive_model.h"
+#include "diffbot_sim/robot_file.h"
 #include "shipped_config.h"
 
 namespace diffbot_control
@@ -39,21 +40,18 @@ const ShippedRobot& shippedRobot()
 {
   static const ShippedRobot shipped = [] {
     ShippedRobot s;
-    diffbot_sim::ModelParams& r = s.robot;
-    std::vector<std::pair<const char*, double*>> keys;
-    for (const auto& [key, member] : diffbot_sim::modelParamKeys())
-    {
-      keys.emplace_back(key, &(r.*member));
-    }
-    keys.emplace_back("physics_rate", &s.physics_rate);
-    s.error = test::readYamlNumbers(test::shippedYamlPath(), keys);
-    if (s.error.empty() && !(std::isfinite(s.physics_rate) && s.physics_rate > 0.0))
-    {
-      s.error = "physics_rate must be a finite number > 0";
-    }
+    diffbot_sim::RobotFile file;
+    s.error = diffbot_sim::loadRobotFile(test::shippedYamlPath(), file);
     if (s.error.empty())
     {
-      s.error = r.validate();
+      s.robot = file.params;
+      diffbot_msgs::ParamReader reader(file.keys);
+      reader.readDouble("physics_rate", s.physics_rate);
+      s.error = reader.error();
+    }
+    if (s.error.empty() && !(s.physics_rate > 0.0))
+    {
+      s.error = "physics_rate must be a finite number > 0";
     }
     return s;
   }();

@@ -1,10 +1,12 @@
 #include "diffbot_experiments/batch_engine.h"
 
 #include <diffbot_control/controller_core.h>
+#include <diffbot_msgs/param_reader.h>
+#include <diffbot_msgs/yaml_params.h>
+#include <diffbot_sim/robot_file.h>
 #include <ros/time.h>
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2/utils.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <atomic>
@@ -33,95 +35,6 @@ constexpr diffbot_control::GoalId kGoalId = 1;
 constexpr const char* kCommandSource = "/posture_controller";
 /// The odometry topic, named in the controller core's messages [-].
 constexpr const char* kOdomTopic = "odom";
-
-/// A merged namespace of YAML keys: the last file that sets a key wins.
-using KeyMap = std::map<std::string, YAML::Node>;
-
-/// Reads keys as the nodes' ParamReader does: numbers must be finite, a missing key fails unless
-/// it has a default; the first failure is kept.
-class YamlKeys
-{
-public:
-  explicit YamlKeys(const KeyMap& keys) : keys_(keys) {}
-
-  void readDouble(const std::string& key, double& value) { read(key, value, nullptr); }
-  void readDouble(const std::string& key, double& value, double default_value) { read(key, value, &default_value); }
-
-  /// A missing key keeps the default; anything but YAML's true/false fails (as ParamReader::readBool).
-  void readBool(const std::string& key, bool& value, bool default_value)
-  {
-    const auto it = keys_.find(key);
-    if (it == keys_.end())
-    {
-      value = default_value;
-      return;
-    }
-    if (it->second.IsScalar())
-    {
-      try
-      {
-        value = it->second.as<bool>();  // YAML's booleans, as rosparam reads them
-        return;
-      }
-      catch (const YAML::Exception&)
-      {
-      }
-    }
-    fail("parameter '" + key + "' = '" + YAML::Dump(it->second) + "' has the wrong type: expected true/false");
-  }
-
-  void fail(const std::string& error)
-  {
-    if (error_.empty())
-    {
-      error_ = error;
-    }
-  }
-  const std::string& error() const { return error_; }
-  bool ok() const { return error_.empty(); }
-
-private:
-  void read(const std::string& key, double& value, const double* default_value)
-  {
-    const auto it = keys_.find(key);
-    if (it == keys_.end())
-    {
-      if (default_value != nullptr)
-      {
-        value = *default_value;
-      }
-      else
-      {
-        fail("parameter '" + key + "' is missing");
-      }
-      return;
-    }
-    double number = kNaN;
-    bool is_number = it->second.IsScalar();
-    if (is_number)
-    {
-      try
-      {
-        number = it->second.as<double>();
-      }
-      catch (const YAML::Exception&)
-      {
-        is_number = false;
-      }
-    }
-    if (!is_number || !std::isfinite(number))
-    {
-      std::ostringstream text;
-      text << "parameter '" << key << "' = '" << YAML::Dump(it->second) << "' is not a finite number";
-      fail(text.str());
-      return;
-    }
-    value = number;
-  }
-
-  const KeyMap& keys_;
-  std::string error_;
-};
 
 /// The odometry message of a model state: its stamp and pose as the simulator and the nodes read it.
 struct Odometry
@@ -222,41 +135,14 @@ std::string EngineConfig::validate() const
   return error;
 }
 
-std::string parseEngineConfig(const std::vector<std::string>& documents, EngineConfig& config)
+namespace
 {
-  KeyMap keys;
-  for (size_t i = 0; i < documents.size(); ++i)
-  {
-    YAML::Node root;
-    try
-    {
-      root = YAML::Load(documents[i]);
-    }
-    catch (const YAML::Exception& e)
-    {
-      return "YAML document " + std::to_string(i + 1) + ": " + e.what();
-    }
-    if (root.IsNull())
-    {
-      continue;
-    }
-    if (!root.IsMap())
-    {
-      return "YAML document " + std::to_string(i + 1) + " is not a map of keys";
-    }
-    for (const auto& entry : root)
-    {
-      keys[entry.first.as<std::string>()] = entry.second;
-    }
-  }
-
+/// The engine's keys, read as the nodes read them from the parameter server (the same readers).
+std::string readEngineConfig(const XmlRpc::XmlRpcValue& keys, EngineConfig& config)
+{
   EngineConfig result;
-  YamlKeys reader(keys);
-  diffbot_sim::ModelParams& r = result.robot;
-  for (const auto& [key, member] : diffbot_sim::modelParamKeys())
-  {
-    reader.readDouble(key, r.*member);
-  }
+  diffbot_msgs::ParamReader reader(keys);
+  diffbot_sim::readModelParams(reader, result.robot);
 
   diffbot_sim::SimSettings& s = result.sim;
   reader.readDouble("physics_rate", s.physics_rate);
@@ -265,8 +151,8 @@ std::string parseEngineConfig(const std::vector<std::string>& documents, EngineC
 
   diffbot_control::ControllerParams& c = result.controller;
   diffbot_control::readControllerKeys(reader, c);
-  c.wheel_radius = r.wheel_radius;
-  c.wheel_separation = r.wheel_separation;
+  c.wheel_radius = result.robot.wheel_radius;
+  c.wheel_separation = result.robot.wheel_separation;
   if (reader.ok())
   {
     reader.fail(result.validate());
@@ -279,31 +165,30 @@ std::string parseEngineConfig(const std::vector<std::string>& documents, EngineC
   return {};
 }
 
+}  // namespace
+
+std::string parseEngineConfig(const std::vector<std::string>& documents, EngineConfig& config)
+{
+  XmlRpc::XmlRpcValue keys;
+  const std::string error = diffbot_msgs::parseYamlKeys(documents, keys);
+  return error.empty() ? readEngineConfig(keys, config) : error;
+}
+
 std::string loadEngineConfig(const std::vector<std::string>& paths, EngineConfig& config)
 {
-  std::vector<std::string> documents;
-  for (const std::string& path : paths)
-  {
-    std::ifstream file(path);
-    if (!file)
-    {
-      return "cannot read '" + path + "'";
-    }
-    std::ostringstream text;
-    text << file.rdbuf();
-    documents.push_back(text.str());
-  }
-  const std::string error = parseEngineConfig(documents, config);
+  XmlRpc::XmlRpcValue keys;
+  std::string error = diffbot_msgs::loadYamlKeys(paths, keys);
   if (error.empty())
   {
-    return {};
+    error = readEngineConfig(keys, config);
+    std::string files;
+    for (const std::string& path : paths)
+    {
+      files += (files.empty() ? "" : ", ") + path;
+    }
+    error = error.empty() ? error : files + ": " + error;
   }
-  std::string files;
-  for (const std::string& path : paths)
-  {
-    files += (files.empty() ? "" : ", ") + path;
-  }
-  return files + ": " + error;
+  return error;
 }
 
 std::string BatchRun::validate() const

@@ -94,8 +94,16 @@ TEST(BatchEngine, configErrorsNameTheKey)
   ASSERT_EQ(parseEngineConfig({ robot_and_gains, "turn_in_place: true" }, config), "");
   EXPECT_TRUE(config.controller.turn_in_place);
   const std::string not_bool = parseEngineConfig({ robot_and_gains, "turn_in_place: 0.5" }, config);
-  EXPECT_NE(not_bool.find("'turn_in_place' = '0.5' has the wrong type: expected true/false"), std::string::npos)
+  EXPECT_NE(not_bool.find("'turn_in_place' = 0.5 has the wrong type: expected true/false"), std::string::npos)
       << not_bool;
+  // Keys are typed as rosparam types them (YAML 1.1): the node would refuse these, so does the engine.
+  const std::string no_dot = parseEngineConfig({ robot_and_gains, "stopping_time: 5e-2" }, config);
+  EXPECT_NE(no_dot.find("'stopping_time' = '5e-2' has the wrong type: expected a number"), std::string::npos)
+      << no_dot;
+  const std::string quoted = parseEngineConfig({ robot_and_gains, "K1: \"2.0\"" }, config);
+  EXPECT_NE(quoted.find("'K1' = '2.0' has the wrong type: expected a number"), std::string::npos) << quoted;
+  ASSERT_EQ(parseEngineConfig({ robot_and_gains, "turn_in_place: yes" }, config), "");
+  EXPECT_TRUE(config.controller.turn_in_place) << "YAML 1.1's yes is true on the parameter server";
   // A later document replaces a key, as a second YAML loaded into the namespace does.
   const std::string error = parseEngineConfig({ robot_and_gains, "K2: fast" }, config);
   EXPECT_NE(error.find("'K2'"), std::string::npos) << error;

@@ -1,7 +1,5 @@
 #include "diffbot_identification/excitation.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -34,74 +32,7 @@ constexpr double kTimeEpsilon = 1.0e-9;
 /// Below this |omega| an arc is integrated as a straight line [rad/s].
 constexpr double kStraightOmega = 1.0e-12;
 
-/// Reads one number under a top-level key; returns "" or the error.
-std::string readNumber(const YAML::Node& root, const std::string& path, const char* key, double& value)
-{
-  const YAML::Node node = root[key];
-  if (!node)
-  {
-    return "robot file " + path + ": key '" + key + "' is missing";
-  }
-  if (!node.IsScalar())
-  {
-    return "robot file " + path + ": key '" + key + "' must be a number, not a list or a map";
-  }
-  try
-  {
-    value = node.as<double>();
-  }
-  catch (const YAML::Exception&)
-  {
-    return "robot file " + path + ": key '" + key + "' = '" + node.Scalar() + "' is not a number";
-  }
-  return "";
-}
-
 }  // namespace
-
-std::string loadRobotFile(const std::string& path, RobotFile& robot)
-{
-  YAML::Node root;
-  try
-  {
-    root = YAML::LoadFile(path);
-  }
-  catch (const YAML::Exception& e)
-  {
-    return "robot file " + path + ": cannot be read as YAML: " + e.what();
-  }
-  if (!root.IsMap())
-  {
-    return "robot file " + path + ": must be a map of keys (config/diffbot.yaml)";
-  }
-  RobotFile read;
-  for (const auto& [key, field] : diffbot_sim::modelParamKeys())
-  {
-    const std::string error = readNumber(root, path, key, read.params.*field);
-    if (!error.empty())
-    {
-      return error;
-    }
-  }
-  std::string error = readNumber(root, path, "max_wheel_speed", read.max_wheel_speed);
-  if (!error.empty())
-  {
-    return error;
-  }
-  error = read.params.validate();
-  if (!error.empty())
-  {
-    return "robot file " + path + ": " + error;
-  }
-  if (!std::isfinite(read.max_wheel_speed) || read.max_wheel_speed <= 0.0)
-  {
-    std::ostringstream text;
-    text << "robot file " << path << ": key 'max_wheel_speed' = " << read.max_wheel_speed << " must be finite and > 0";
-    return text.str();
-  }
-  robot = read;
-  return "";
-}
 
 const char* phaseName(Phase phase)
 {

@@ -91,7 +91,7 @@ ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pri
   options.control_period = static_cast<double>(period_ns_) / kNanosecondsPerSecond;
 
   RobotFile robot;
-  const std::string error = loadRobotFile(config, robot);
+  const std::string error = diffbot_sim::loadRobotFile(config, robot);
   if (!error.empty())
   {
     throw std::invalid_argument(error);

@@ -46,7 +46,7 @@ const std::vector<std::string> kRobotFiles = { kConfigDir + "/diffbot.yaml", kCo
 RobotFile load(const std::string& path)
 {
   RobotFile robot;
-  const std::string error = loadRobotFile(path, robot);
+  const std::string error = diffbot_sim::loadRobotFile(path, robot);
   EXPECT_EQ("", error);
   return robot;
 }
@@ -148,7 +148,7 @@ TEST(RobotFiles, MissingOrBadKeysAreNamed)
     out << "wheel_radius: 0.033\nwheel_separation: 0.16\n";
   }
   RobotFile robot;
-  std::string error = loadRobotFile(path, robot);
+  std::string error = diffbot_sim::loadRobotFile(path, robot);
   EXPECT_NE(std::string::npos, error.find("'chassis_mass' is missing")) << error;
   {
     std::ifstream in(kRobotFiles[0]);
@@ -157,10 +157,10 @@ TEST(RobotFiles, MissingOrBadKeysAreNamed)
     std::ofstream out(path);
     out << text;
   }
-  error = loadRobotFile(path, robot);
-  EXPECT_NE(std::string::npos, error.find("'max_traction_force' = 'strong' is not a number")) << error;
-  error = loadRobotFile(path + ".does_not_exist", robot);
-  EXPECT_NE(std::string::npos, error.find("cannot be read")) << error;
+  error = diffbot_sim::loadRobotFile(path, robot);
+  EXPECT_NE(std::string::npos, error.find("'max_traction_force' = 'strong' has the wrong type: expected a number")) << error;
+  error = diffbot_sim::loadRobotFile(path + ".does_not_exist", robot);
+  EXPECT_NE(std::string::npos, error.find("cannot read")) << error;
   std::remove(path.c_str());
 }
 

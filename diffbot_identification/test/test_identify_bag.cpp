@@ -20,7 +20,7 @@
 #include <sstream>
 #include <string>
 
-#include "../src/identify/robot_file.h"
+#include "../src/identify/write_robot_file.h"
 #include "../src/identify/run_bag.h"
 #include "identification_runs.h"
 
@@ -174,11 +174,11 @@ TEST(IdentifyBag, FittedRobotFileReproducesThePath)
   EXPECT_NE(id.out.find("K_in/M"), std::string::npos);
 
   // Every key of a robot file, each with a comment; the fitted absolute values are the truth's.
-  identification::RobotFile file;
-  ASSERT_EQ(identification::loadRobotFile(fitted, file), "");
+  RobotFile file;
+  ASSERT_EQ(loadRobotFile(fitted, file), "");
   for (const std::string& key : identification::robotFileKeys())
   {
-    EXPECT_TRUE(file.root[key]) << key;
+    EXPECT_TRUE(file.keys.hasMember(key)) << key;
   }
   constexpr double kTolerance = 0.01;  // [-]
   EXPECT_NEAR(file.params.wheel_loop_gain, truth.wheel_loop_gain, kTolerance * truth.wheel_loop_gain);

@@ -8,12 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "read_model_params.h"
+#include "diffbot_sim/robot_file.h"
 
 namespace diffbot_sim
 {
 namespace
 {
+using diffbot_msgs::ParamReader;
+using diffbot_msgs::readFleet;
+
 constexpr uint32_t kOutputQueue = 2000; ///< publisher queues per subscriber link (see sim_robot.cpp) [messages]
 constexpr double kWarnPeriod = 2.0;     ///< throttle period of repeated warnings [s]
 /// Behind the wall-clock schedule by more than this many periods: drop the backlog, do not sprint [-].

@@ -7,6 +7,7 @@
 
 #include <diffbot_msgs/planar.h>
 #include <diffbot_sim/model_params.h>
+#include <diffbot_sim/robot_file.h>
 
 #include <string>
 #include <vector>
@@ -16,20 +17,8 @@ namespace diffbot_identification
 
 using diffbot_msgs::planar::WheelSpeeds;
 
-/// \brief The keys of a robot file (config/diffbot.yaml) the excitation needs.
-struct RobotFile
-{
-  diffbot_sim::ModelParams params;  ///< the physical keys (paper section II)
-  double max_wheel_speed = 0.0;     ///< largest wheel speed the robot may be commanded [rad/s]
-};
-
-/**
- * \brief Reads a robot file (every physical key and max_wheel_speed) and validates it.
- * \param path the YAML file
- * \param[out] robot set only on success
- * \return empty on success, otherwise one line naming the file, the key and the value
- */
-std::string loadRobotFile(const std::string& path, RobotFile& robot);
+/// The robot file the excitation is computed from (its physical keys and max_wheel_speed).
+using diffbot_sim::RobotFile;
 
 /// \brief How the excitation is built.
 struct ExcitationOptions

@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "robot_file.h"
+#include <diffbot_sim/robot_file.h>
+
 #include "run_bag.h"
 
 namespace diffbot_sim

@@ -14,12 +14,13 @@
 
 #include "cli.h"
 #include "identification.h"
-#include "robot_file.h"
+#include "write_robot_file.h"
 #include "run_bag.h"
 
 namespace
 {
 using namespace diffbot_sim::identification;
+using diffbot_sim::RobotFile;
 
 constexpr const char* kTool = "identify";
 /// Significant digits of a standard error in the table [-].

@@ -15,12 +15,13 @@
 #include "cli.h"
 #include "diffbot_msgs/python_script.h"
 #include "identification.h"
-#include "robot_file.h"
+#include <diffbot_sim/robot_file.h>
 #include "run_bag.h"
 
 namespace
 {
 using namespace diffbot_sim::identification;
+using diffbot_sim::RobotFile;
 
 constexpr const char* kTool = "validate";
 constexpr int kExitOverBound = 3;

@@ -1,19 +1,50 @@
 #pragma once
 
 // Reading a node's parameters with one error line that names the key and its value, shared by
-// every node of diffbot (header-only: this package builds no library).
+// every node of diffbot (header-only: this package builds no library). The same rules read the
+// keys of YAML files without a parameter server (diffbot_msgs/yaml_params.h): the batch engine,
+// the robot-file loader and the tests see a key exactly as a node does.
 
 #include <ros/names.h>
 #include <ros/node_handle.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace diffbot_msgs
 {
+
+/// \brief A parameter's value as error messages show it: 'text', 3.5, true, or XML-RPC for lists and maps.
+inline std::string describeParam(XmlRpc::XmlRpcValue value)
+{
+  std::ostringstream text;
+  switch (value.getType())
+  {
+    case XmlRpc::XmlRpcValue::TypeString:
+      text << "'" << static_cast<std::string>(value) << "'";
+      break;
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      text << static_cast<double>(value);
+      break;
+    case XmlRpc::XmlRpcValue::TypeInt:
+      text << static_cast<int>(value);
+      break;
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      text << (static_cast<bool>(value) ? "true" : "false");
+      break;
+    case XmlRpc::XmlRpcValue::TypeInvalid:
+      text << "null";
+      break;
+    default:
+      text << value.toXml();
+      break;
+  }
+  return text.str();
+}
 
 /**
  * \brief Reads numeric and boolean parameters with an error that names the key and the value.
@@ -26,6 +57,13 @@ class ParamReader
 public:
   /// \param nh node handle whose namespace holds the keys (the robot's namespace)
   explicit ParamReader(const ros::NodeHandle& nh) : nh_(nh) {}
+
+  /**
+   * \brief Reads keys without a parameter server: a struct of keys as `rosparam load` would set
+   *        them in one namespace (diffbot_msgs/yaml_params.h makes it from YAML files).
+   * \param keys an XML-RPC struct (anything else holds no keys)
+   */
+  explicit ParamReader(const XmlRpc::XmlRpcValue& keys) : keys_(keys) {}
 
   /**
    * \brief Reads a number (YAML int or double) that must be present.
@@ -53,8 +91,8 @@ public:
    */
   bool readDoubleList(const std::string& key, std::vector<double>& values);
 
-  /// \brief The fully resolved name of a key, for messages.
-  std::string resolveName(const std::string& key) const { return nh_.resolveName(key); }
+  /// \brief The fully resolved name of a key, for messages (the key itself without a server).
+  std::string resolveName(const std::string& key) const { return nh_ ? nh_->resolveName(key) : key; }
 
   /// \brief Records an error found outside the reader (for example a library's validation).
   void fail(const std::string& message);
@@ -67,8 +105,11 @@ public:
 
 private:
   bool readNumber(const std::string& key, double& value, const double* default_value);
+  /// The key's value from the server or the struct; false when it has none.
+  bool get(const std::string& key, XmlRpc::XmlRpcValue& value) const;
 
-  ros::NodeHandle nh_;
+  std::optional<ros::NodeHandle> nh_;  ///< the parameter server's namespace, or none
+  XmlRpc::XmlRpcValue keys_;           ///< the keys without a server
   std::string error_;
 };
 
@@ -95,18 +136,33 @@ inline bool ParamReader::readDouble(const std::string& key, double& value, doubl
   return readNumber(key, value, &default_value);
 }
 
+inline bool ParamReader::get(const std::string& key, XmlRpc::XmlRpcValue& value) const
+{
+  if (nh_)
+  {
+    return nh_->getParam(key, value);
+  }
+  if (keys_.getType() != XmlRpc::XmlRpcValue::TypeStruct || !keys_.hasMember(key))
+  {
+    return false;
+  }
+  value = const_cast<XmlRpc::XmlRpcValue&>(keys_)[key];  // hasMember: [] inserts nothing
+  return true;
+}
+
 inline bool ParamReader::readNumber(const std::string& key, double& value, const double* default_value)
 {
-  const std::string resolved = nh_.resolveName(key);
+  const std::string resolved = resolveName(key);
   XmlRpc::XmlRpcValue raw;
-  if (!nh_.getParam(key, raw))
+  if (!get(key, raw))
   {
     if (default_value != nullptr)
     {
       value = *default_value;
       return true;
     }
-    fail("parameter '" + resolved + "' is missing (load the robot's YAML file into this namespace)");
+    fail("parameter '" + resolved + "' is missing" +
+         (nh_ ? " (load the robot's YAML file into this namespace)" : ""));
     return false;
   }
   double number = 0.0;
@@ -120,7 +176,7 @@ inline bool ParamReader::readNumber(const std::string& key, double& value, const
   }
   else
   {
-    fail("parameter '" + resolved + "' = " + raw.toXml() + " has the wrong type: expected a number");
+    fail("parameter '" + resolved + "' = " + describeParam(raw) + " has the wrong type: expected a number");
     return false;
   }
   if (!std::isfinite(number))
@@ -137,14 +193,14 @@ inline bool ParamReader::readNumber(const std::string& key, double& value, const
 inline bool ParamReader::readBool(const std::string& key, bool& value, bool default_value)
 {
   XmlRpc::XmlRpcValue raw;
-  if (!nh_.getParam(key, raw))
+  if (!get(key, raw))
   {
     value = default_value;
     return true;
   }
   if (raw.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
   {
-    fail("parameter '" + nh_.resolveName(key) + "' = " + raw.toXml() + " has the wrong type: expected true/false");
+    fail("parameter '" + resolveName(key) + "' = " + describeParam(raw) + " has the wrong type: expected true/false");
     return false;
   }
   value = static_cast<bool>(raw);
@@ -154,14 +210,14 @@ inline bool ParamReader::readBool(const std::string& key, bool& value, bool defa
 inline bool ParamReader::readString(const std::string& key, std::string& value, const std::string& default_value)
 {
   XmlRpc::XmlRpcValue raw;
-  if (!nh_.getParam(key, raw))
+  if (!get(key, raw))
   {
     value = default_value;
     return true;
   }
   if (raw.getType() != XmlRpc::XmlRpcValue::TypeString)
   {
-    fail("parameter '" + nh_.resolveName(key) + "' = " + raw.toXml() + " has the wrong type: expected a string");
+    fail("parameter '" + resolveName(key) + "' = " + describeParam(raw) + " has the wrong type: expected a string");
     return false;
   }
   value = static_cast<std::string>(raw);
@@ -171,11 +227,11 @@ inline bool ParamReader::readString(const std::string& key, std::string& value, 
 inline bool ParamReader::readDoubleList(const std::string& key, std::vector<double>& values)
 {
   XmlRpc::XmlRpcValue raw;
-  if (!nh_.getParam(key, raw))
+  if (!get(key, raw))
   {
     return true;
   }
-  const std::string problem = "parameter '" + nh_.resolveName(key) + "' = " + raw.toXml() + " must be a list of " +
+  const std::string problem = "parameter '" + resolveName(key) + "' = " + describeParam(raw) + " must be a list of " +
                               std::to_string(values.size()) + " finite numbers";
   if (raw.getType() != XmlRpc::XmlRpcValue::TypeArray || static_cast<size_t>(raw.size()) != values.size())
   {

@@ -1,4 +1,6 @@
-#include "robot_file.h"
+#include "write_robot_file.h"
+
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +16,21 @@ namespace
 {
 /// Significant digits of the numbers written [-].
 constexpr int kDigits = 7;
+
+/// A number as rosparam reads it back as a number: YAML 1.1 wants a dot before an exponent
+/// ("2e-05" is a string there, "2.0e-05" a float; diffbot_msgs/yaml_params.h).
+std::string yamlNumber(double value)
+{
+  std::ostringstream text;
+  text << std::setprecision(kDigits) << value;
+  std::string number = text.str();
+  const std::size_t exponent = number.find_first_of("eE");
+  if (exponent != std::string::npos && number.find('.') == std::string::npos)
+  {
+    number.insert(exponent, ".0");
+  }
+  return number;
+}
 
 }  // namespace
 
@@ -43,49 +60,21 @@ const std::vector<std::string>& robotFileKeys()
   return keys;
 }
 
-std::string loadRobotFile(const std::string& path, RobotFile& out)
-{
-  out.path = path;
-  try
-  {
-    out.root = YAML::LoadFile(path);
-  }
-  catch (const YAML::Exception& e)
-  {
-    return "cannot read config '" + path + "': " + e.what();
-  }
-  if (!out.root.IsMap())
-  {
-    return "config '" + path + "' is not a YAML map of keys";
-  }
-  for (const auto& [name, member] : modelParamKeys())
-  {
-    const YAML::Node node = out.root[name];
-    if (!node)
-    {
-      return "config '" + path + "' has no key '" + name + "'";
-    }
-    double value = 0.0;
-    try
-    {
-      value = node.as<double>();
-    }
-    catch (const YAML::Exception&)
-    {
-      return "config '" + path + "': '" + name + "' = " + YAML::Dump(node) + " is not a number";
-    }
-    out.params.*member = value;
-  }
-  const std::string error = out.params.validate();
-  return error.empty() ? error : "config '" + path + "': " + error;
-}
-
 std::string writeRobotFile(const std::string& path, const RobotFile& config, const ModelParams& params,
                            const std::map<std::string, std::string>& source, const std::vector<std::string>& header)
 {
+  YAML::Node root;
+  try
+  {
+    root = YAML::LoadFile(config.path);  // its keys in the file's order, as written there
+  }
+  catch (const YAML::Exception& e)
+  {
+    return "cannot read config '" + config.path + "': " + e.what();
+  }
   for (const std::string& key : robotFileKeys())
   {
-    if (!config.root[key])
+    if (!root[key])
     {
       return "config '" + config.path + "' has no key '" + key +
              "' (a robot file for config:= has every key of diffbot_description/config/diffbot.yaml)";
@@ -101,10 +90,10 @@ std::string writeRobotFile(const std::string& path, const RobotFile& config, con
   {
     const auto it = source.find(name);
     text << "# " << name << ": " << (it == source.end() ? "the config" : it->second) << "\n";
-    text << name << ": " << std::setprecision(kDigits) << params.*member << "\n";
+    text << name << ": " << yamlNumber(params.*member) << "\n";
   }
   text << "\n# ---- every other key: from the config " << config.path << " ----\n";
-  for (const auto& entry : config.root)
+  for (const auto& entry : root)
   {
     const std::string key = entry.first.as<std::string>();
     if (source.count(key) > 0 || std::find(physicalKeys().begin(), physicalKeys().end(), key) != physicalKeys().end())

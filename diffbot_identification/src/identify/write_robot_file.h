@@ -1,15 +1,13 @@
 #pragma once
 
-// A robot file (diffbot_description/config/diffbot.yaml or a copy for config:=) read without a
-// parameter server, and the fitted robot file written with a comment on every key.
+// The fitted robot file written with a comment on every key (the robot file is read by
+// diffbot_sim/robot_file.h).
 
-#include <yaml-cpp/yaml.h>
+#include <diffbot_sim/robot_file.h>
 
 #include <map>
 #include <string>
 #include <vector>
-
-#include "diffbot_sim/model_params.h"
 
 namespace diffbot_sim
 {
@@ -22,23 +20,9 @@ const std::vector<std::string>& physicalKeys();
 /// \brief Every key of diffbot_description/config/diffbot.yaml (a file for config:= has them all).
 const std::vector<std::string>& robotFileKeys();
 
-/// \brief A robot file as read.
-struct RobotFile
-{
-  std::string path;
-  YAML::Node root;      ///< the whole file (a map)
-  ModelParams params;   ///< its physical keys
-};
-
-/**
- * \brief Reads a robot file: a YAML map with every physical key a finite number, valid as ModelParams.
- * \return empty, or one line naming the file, the key and its value
- */
-std::string loadRobotFile(const std::string& path, RobotFile& out);
-
 /**
  * \brief Writes a robot file: the physical keys of `params`, each commented with `source[key]`,
- *        then every other key of `config` as it was (commented "the config").
+ *        then every other key of the file `config.path` as it was there (commented "the config").
  * \param header comment lines written first (without '#')
  * \return empty, or one line saying what failed (a key of robotFileKeys() missing in the config,
  *         the file not writable)
