@@ -14,7 +14,7 @@
 #include <set>
 #include <string>
 
-namespace diffbot_test
+namespace diffbot_testing
 {
 
 /// \brief Counts, joint efforts and the path's extent of a bag.
@@ -84,4 +84,4 @@ inline ExciteBagSummary summarizeExciteBag(const rosbag::Bag& bag)
   return summary;
 }
 
-}  // namespace diffbot_test
+}  // namespace diffbot_testing

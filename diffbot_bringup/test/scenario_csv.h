@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace diffbot_test
+namespace diffbot_testing
 {
 
 /// \brief A CSV file: its header fields and its rows of fields, as text.
@@ -86,4 +86,4 @@ inline int columnIndex(const CsvTable& table, const std::string& name)
   return -1;
 }
 
-}  // namespace diffbot_test
+}  // namespace diffbot_testing

@@ -22,7 +22,7 @@
 #include <system_error>
 #include <vector>
 
-namespace diffbot_test
+namespace diffbot_testing
 {
 
 /// Grace after a run's wall deadline between SIGTERM and SIGKILL of its roslaunch [s, wall].
@@ -240,4 +240,4 @@ inline std::string makeTempDir(const std::string& prefix)
   return ::mkdtemp(buffer.data()) != nullptr ? std::string(buffer.data()) : "";
 }
 
-}  // namespace diffbot_test
+}  // namespace diffbot_testing

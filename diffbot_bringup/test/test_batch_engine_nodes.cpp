@@ -69,7 +69,7 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
   const std::string summary_path = results_dir + "/" + diffbot_experiments::kSummaryFileName;
   ASSERT_TRUE(diffbot_testing::waitFor([&] { return std::filesystem::exists(summary_path); }, kScenarioTimeout))
       << "no " << summary_path << " within " << kScenarioTimeout << " s";
-  const diffbot_test::CsvTable summary = diffbot_test::readCsv(summary_path);
+  const diffbot_testing::CsvTable summary = diffbot_testing::readCsv(summary_path);
   ASSERT_TRUE(summary.ok);
   EXPECT_EQ(summary.header_line, diffbot_experiments::kSummaryCsvHeader);
   ASSERT_EQ(summary.rows.size(), runs.size());

@@ -88,17 +88,17 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
   ASSERT_FALSE(ec) << dir << ": " << ec.message();
   const std::string bag_path = dir + "/excite.bag";
   const std::string log_path = dir + "/roslaunch.log";
-  const int port = diffbot_test::freePort();
+  const int port = diffbot_testing::freePort();
   ASSERT_NE(0, port);
   const std::string command =
       "env -u ROS_NAMESPACE ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(port) + " timeout -k " +
-      std::to_string(diffbot_test::kRunKillGrace) + " " + std::to_string(p.run_timeout) +
+      std::to_string(diffbot_testing::kRunKillGrace) + " " + std::to_string(p.run_timeout) +
       " roslaunch --skip-log-check -p " + std::to_string(port) + " diffbot_bringup excite.launch config:=" +
       p.config + " bag:=" + bag_path + " > " + log_path + " 2>&1";
   const auto begin = std::chrono::steady_clock::now();
   const int status = std::system(command.c_str());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  const std::string log = diffbot_test::readFile(log_path);
+  const std::string log = diffbot_testing::readFile(log_path);
   std::printf("excite.launch for %s: %.1f s of wall time for %.2f s of excitation (log %s)\n", p.config.c_str(), wall,
               profile.duration(), log_path.c_str());
 
@@ -168,7 +168,7 @@ TEST(ExciteLaunch, RecordsACompleteSaturatingRunAndExits)
       stamps["/joint_states"].push_back((joints->header.stamp - start).toSec());
     }
   }
-  const diffbot_test::ExciteBagSummary summary = diffbot_test::summarizeExciteBag(bag);
+  const diffbot_testing::ExciteBagSummary summary = diffbot_testing::summarizeExciteBag(bag);
   bag.close();
   EXPECT_EQ(0u, summary.malformed_joint_states);
   EXPECT_EQ((std::set<std::string>{ "/wheel_cmd", "/odom", "/joint_states" }), summary.topics());

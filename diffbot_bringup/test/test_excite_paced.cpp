@@ -53,7 +53,7 @@ TEST(ExcitePaced, DrivesTheProfileInTheBoxAndClosesTheBag)
 
   rosbag::Bag bag;
   ASSERT_NO_THROW(bag.open(bag_path, rosbag::bagmode::Read));
-  const diffbot_test::ExciteBagSummary summary = diffbot_test::summarizeExciteBag(bag);
+  const diffbot_testing::ExciteBagSummary summary = diffbot_testing::summarizeExciteBag(bag);
   geometry_msgs::Twist last;
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery("/cmd_vel")))
   {

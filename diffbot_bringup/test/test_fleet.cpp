@@ -115,13 +115,13 @@ TEST_F(Fleet, everyRobotReachesItsGoal)
   ASSERT_FALSE(results_file_.empty());
   ASSERT_TRUE(waitFor([&] { return std::filesystem::exists(results_file_); }, kResultsTimeout))
       << "fleet_goals wrote no " << results_file_;
-  const diffbot_test::CsvTable table = diffbot_test::readCsv(results_file_);
+  const diffbot_testing::CsvTable table = diffbot_testing::readCsv(results_file_);
   ASSERT_TRUE(table.ok);
   ASSERT_EQ(table.rows.size(), static_cast<size_t>(robots_));
-  const int goal = diffbot_test::columnIndex(table, "goal");
-  const int reached = diffbot_test::columnIndex(table, "reached");
-  const int error = diffbot_test::columnIndex(table, "position_error");
-  const int elapsed = diffbot_test::columnIndex(table, "elapsed");
+  const int goal = diffbot_testing::columnIndex(table, "goal");
+  const int reached = diffbot_testing::columnIndex(table, "reached");
+  const int error = diffbot_testing::columnIndex(table, "position_error");
+  const int elapsed = diffbot_testing::columnIndex(table, "elapsed");
   ASSERT_GE(std::min({ goal, reached, error, elapsed }), 0) << table.header_line;
   std::map<std::string, std::vector<std::string>> first_of_goal;  // goal -> its first robot's row
   for (const auto& row : table.rows)
@@ -132,7 +132,7 @@ TEST_F(Fleet, everyRobotReachesItsGoal)
       continue;
     }
     double time = 0.0;
-    ASSERT_TRUE(diffbot_test::parseNumber(row[elapsed], time)) << row[elapsed];
+    ASSERT_TRUE(diffbot_testing::parseNumber(row[elapsed], time)) << row[elapsed];
     ASSERT_EQ(kFourPointTimes.count(row[goal]), 1u) << row[goal];
     EXPECT_NEAR(time, kFourPointTimes.at(row[goal]), kTimeTolerance) << row.front() << ", goal " << row[goal];
     const auto first = first_of_goal.emplace(row[goal], row);

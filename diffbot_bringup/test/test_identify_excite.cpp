@@ -57,7 +57,7 @@ std::string param(const std::string& name)
 /// Runs a shell command with a time limit; returns its exit status (-1 when it did not exit).
 int run(const std::string& command, const std::string& log)
 {
-  const std::string full = "timeout -k " + std::to_string(diffbot_test::kRunKillGrace) + " " +
+  const std::string full = "timeout -k " + std::to_string(diffbot_testing::kRunKillGrace) + " " +
                            std::to_string(kRunTimeout) + " " + command + " > " + log + " 2>&1";
   const int status = std::system(full.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -149,12 +149,12 @@ TEST_P(IdentifyExcite, FittedFileGivesTheRobotsValues)
   const std::string dir = param("base_dir") + "/" + robot;
   std::filesystem::create_directories(dir);
   const std::string bag = dir + "/excite.bag";
-  const int port = diffbot_test::freePort();
+  const int port = diffbot_testing::freePort();
   ASSERT_NE(0, port);
   const std::string launch = "env -u ROS_NAMESPACE ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(port) +
                              " roslaunch --skip-log-check -p " + std::to_string(port) +
                              " diffbot_bringup excite.launch config:=" + truth_path + " bag:=" + bag;
-  ASSERT_EQ(0, run(launch, dir + "/roslaunch.log")) << diffbot_test::readFile(dir + "/roslaunch.log");
+  ASSERT_EQ(0, run(launch, dir + "/roslaunch.log")) << diffbot_testing::readFile(dir + "/roslaunch.log");
   ASSERT_TRUE(std::filesystem::exists(bag));
 
   const YAML::Node truth = YAML::LoadFile(truth_path);
@@ -167,8 +167,8 @@ TEST_P(IdentifyExcite, FittedFileGivesTheRobotsValues)
     const std::string log = fitted + ".log";
     ASSERT_EQ(0, run("rosrun diffbot_identification identify " + bag + " --config " + known + " " + scale + " --output " + fitted,
                      log))
-        << diffbot_test::readFile(log);
-    std::printf("%s %s:\n%s", robot.c_str(), scale.c_str(), diffbot_test::readFile(log).c_str());
+        << diffbot_testing::readFile(log);
+    std::printf("%s %s:\n%s", robot.c_str(), scale.c_str(), diffbot_testing::readFile(log).c_str());
     const YAML::Node fit = YAML::LoadFile(fitted);
     for (const char* name : kFittedKeys)
     {
@@ -180,12 +180,12 @@ TEST_P(IdentifyExcite, FittedFileGivesTheRobotsValues)
     EXPECT_EQ(0, run("rosrun diffbot_identification validate " + bag + " --config " + fitted + " --max-position-error " +
                          std::to_string(kPathBound),
                      validate_log))
-        << diffbot_test::readFile(validate_log);
+        << diffbot_testing::readFile(validate_log);
   }
 
   // The four-point experiment with the fitted file (from the effort) reaches every goal.
   const std::string results = dir + "/four_points";
-  const int four_port = diffbot_test::freePort();
+  const int four_port = diffbot_testing::freePort();
   ASSERT_NE(0, four_port);
   const std::string four_points =
       "env -u ROS_NAMESPACE ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(four_port) +
@@ -194,9 +194,9 @@ TEST_P(IdentifyExcite, FittedFileGivesTheRobotsValues)
       "results_dir:=" + results;
   const int four_points_status = run(four_points, dir + "/four_points.log");
   EXPECT_TRUE(four_points_status >= 0 && four_points_status != 124 && four_points_status != 137)
-      << "four_points.launch did not end by itself; log:\n" << diffbot_test::readFile(dir + "/four_points.log");
-  const diffbot_test::CsvTable summary = diffbot_test::readCsv(results + "/summary.csv");
-  ASSERT_TRUE(summary.ok) << diffbot_test::readFile(dir + "/four_points.log");
+      << "four_points.launch did not end by itself; log:\n" << diffbot_testing::readFile(dir + "/four_points.log");
+  const diffbot_testing::CsvTable summary = diffbot_testing::readCsv(results + "/summary.csv");
+  ASSERT_TRUE(summary.ok) << diffbot_testing::readFile(dir + "/four_points.log");
   const auto reached_column = std::find(summary.header.begin(), summary.header.end(), "reached");
   ASSERT_NE(reached_column, summary.header.end()) << summary.header_line;
   const auto column = static_cast<std::size_t>(reached_column - summary.header.begin());
@@ -214,8 +214,8 @@ TEST_P(IdentifyExcite, FittedFileGivesTheRobotsValues)
   const std::string noisy_fit = dir + "/fitted_noisy.yaml";
   ASSERT_EQ(0, run("rosrun diffbot_identification identify " + noisy_bag + " --config " + known + " --effort --output " + noisy_fit,
                    noisy_fit + ".log"))
-      << diffbot_test::readFile(noisy_fit + ".log");
-  std::printf("%s noisy --effort:\n%s", robot.c_str(), diffbot_test::readFile(noisy_fit + ".log").c_str());
+      << diffbot_testing::readFile(noisy_fit + ".log");
+  std::printf("%s noisy --effort:\n%s", robot.c_str(), diffbot_testing::readFile(noisy_fit + ".log").c_str());
   const YAML::Node noisy = YAML::LoadFile(noisy_fit);
   for (const char* name : kFittedKeys)
   {

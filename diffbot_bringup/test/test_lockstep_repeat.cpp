@@ -43,7 +43,7 @@ protected:
     private_nh.param("max_run_wall_time", max_run_wall_time_, kDefaultMaxRunWallTime);
     std::string base;
     private_nh.param<std::string>("base_dir", base, "");
-    base_dir_ = base.empty() ? diffbot_test::makeTempDir("diffbot_lockstep") : base;
+    base_dir_ = base.empty() ? diffbot_testing::makeTempDir("diffbot_lockstep") : base;
   }
 
   /**
@@ -56,7 +56,7 @@ protected:
   {
     const std::string dir = base_dir_ + "/run" + std::to_string(index);
     const std::string log = base_dir_ + "/run" + std::to_string(index) + ".log";
-    const diffbot_test::RunResult result = diffbot_test::runFourPoints("lockstep_repeat", dir, log, run_timeout_);
+    const diffbot_testing::RunResult result = diffbot_testing::runFourPoints("lockstep_repeat", dir, log, run_timeout_);
     wall_time = result.wall_time;
     EXPECT_TRUE(result.completed) << "run " << index << " did not complete within " << run_timeout_
                                   << " s (wall): " << result.describe();
@@ -87,7 +87,7 @@ TEST_F(LockstepRepeat, runsGiveByteIdenticalResults)
   RecordProperty("run_wall_times_s", wall_times.str());
 
   // The first run is complete and successful ...
-  const diffbot_test::CsvTable summary = diffbot_test::readCsv(dirs.front() + "/summary.csv");
+  const diffbot_testing::CsvTable summary = diffbot_testing::readCsv(dirs.front() + "/summary.csv");
   ASSERT_TRUE(summary.ok) << "no summary.csv in " << dirs.front();
   ASSERT_EQ(summary.rows.size(), kFourPointGoals);
   for (const auto& row : summary.rows)
@@ -95,13 +95,13 @@ TEST_F(LockstepRepeat, runsGiveByteIdenticalResults)
     ASSERT_GT(row.size(), kReachedColumn);
     EXPECT_EQ(row[kReachedColumn], "1") << "goal " << row.front() << " not reached";
   }
-  const std::vector<std::string> files = diffbot_test::resultFiles(dirs.front());
+  const std::vector<std::string> files = diffbot_testing::resultFiles(dirs.front());
   ASSERT_EQ(files.size(), kFourPointGoals + 1) << "goal_*.csv and summary.csv in " << dirs.front();
 
   // ... and every other run wrote the same files, byte for byte (every number at full precision).
   for (size_t i = 1; i < dirs.size(); ++i)
   {
-    for (const std::string& difference : diffbot_test::resultDifferences(dirs.front(), dirs[i]))
+    for (const std::string& difference : diffbot_testing::resultDifferences(dirs.front(), dirs[i]))
     {
       ADD_FAILURE() << "run " << i << ": " << difference;
     }

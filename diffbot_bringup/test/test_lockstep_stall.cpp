@@ -257,7 +257,7 @@ TEST_F(LockstepStall, ResultsAreBitIdenticalToAnUndisturbedRun)
   const std::string summary_path = results_dir_ + "/summary.csv";
   ASSERT_TRUE(waitFor([&] { return std::filesystem::exists(summary_path); }, run_timeout_))
       << "no " << summary_path;
-  const diffbot_test::CsvTable summary = diffbot_test::readCsv(summary_path);
+  const diffbot_testing::CsvTable summary = diffbot_testing::readCsv(summary_path);
   ASSERT_TRUE(summary.ok);
   ASSERT_EQ(summary.rows.size(), kFourPointGoals);
   for (const auto& row : summary.rows)
@@ -269,11 +269,11 @@ TEST_F(LockstepStall, ResultsAreBitIdenticalToAnUndisturbedRun)
   // ... and wrote the same bytes as an undisturbed run.
   parkController();
   const std::string reference = results_dir_ + "_reference";
-  const diffbot_test::RunResult result =
-      diffbot_test::runFourPoints(ros::this_node::getNamespace(), reference, reference + ".log", run_timeout_);
+  const diffbot_testing::RunResult result =
+      diffbot_testing::runFourPoints(ros::this_node::getNamespace(), reference, reference + ".log", run_timeout_);
   unparkController();
   ASSERT_TRUE(result.completed) << "the reference run did not complete: " << result.describe();
-  for (const std::string& difference : diffbot_test::resultDifferences(reference, results_dir_))
+  for (const std::string& difference : diffbot_testing::resultDifferences(reference, results_dir_))
   {
     ADD_FAILURE() << difference;
   }

@@ -73,7 +73,7 @@ TEST_F(ExitCode, zeroWhenEveryGoalIsReached)
   const std::string dir = base_dir_ + "/reached";
   const std::string scenario = writeScenario("reached.yaml", "{name: B, x: 0.1, y: 0.1, yaw: 0.0, time_limit: 30.0}");
   EXPECT_EQ(runRunner("runner_reached", scenario, dir), kExitAllReached);
-  const diffbot_test::CsvTable summary = diffbot_test::readCsv(dir + "/summary.csv");
+  const diffbot_testing::CsvTable summary = diffbot_testing::readCsv(dir + "/summary.csv");
   ASSERT_TRUE(summary.ok);
   ASSERT_EQ(summary.rows.size(), 1u);
   ASSERT_EQ(summary.rows[0].size(), 10u);
@@ -88,18 +88,18 @@ TEST_F(ExitCode, oneWhenAGoalMissesItsTimeLimitAndTheGoalIsCancelled)
   const std::string scenario = writeScenario(
       "missed.yaml", "{name: A, x: -0.1, y: 0.1, yaw: 0.0, time_limit: " + std::to_string(kTooShortTimeLimit) + "}");
   EXPECT_EQ(runRunner("runner_missed", scenario, dir), kExitGoalMissed);
-  const diffbot_test::CsvTable summary = diffbot_test::readCsv(dir + "/summary.csv");
+  const diffbot_testing::CsvTable summary = diffbot_testing::readCsv(dir + "/summary.csv");
   ASSERT_TRUE(summary.ok);
   ASSERT_EQ(summary.rows.size(), 1u);
   ASSERT_EQ(summary.rows[0].size(), 10u);
   EXPECT_EQ(summary.rows[0][4], "0");
   EXPECT_EQ(summary.rows[0][5], "nan") << "time_to_reach of a goal not reached";
   // The rows cover the time limit, not more.
-  const diffbot_test::CsvTable rows = diffbot_test::readCsv(dir + "/goal_A.csv");
+  const diffbot_testing::CsvTable rows = diffbot_testing::readCsv(dir + "/goal_A.csv");
   ASSERT_TRUE(rows.ok);
   ASSERT_FALSE(rows.rows.empty());
   double last_t = 0.0;
-  ASSERT_TRUE(diffbot_test::parseNumber(rows.rows.back()[0], last_t));
+  ASSERT_TRUE(diffbot_testing::parseNumber(rows.rows.back()[0], last_t));
   EXPECT_GE(last_t, kTooShortTimeLimit * 0.5);
   EXPECT_LE(last_t, kTooShortTimeLimit * 2.0);
 

@@ -20,7 +20,7 @@
 namespace
 {
 
-using diffbot_test::CsvTable;
+using diffbot_testing::CsvTable;
 
 /// Wall-clock deadline for the whole scenario: startup plus four goals at the launch's realtime factor [s].
 constexpr double kScenarioTimeout = 150.0;
@@ -109,14 +109,14 @@ protected:
     scenario_error_ = diffbot_experiments::loadScenarioFile(scenario_path_, scenario_);
     const std::string summary = results_dir_ + "/summary.csv";
     summary_written_ = diffbot_testing::waitFor([&] { return std::filesystem::exists(summary); }, kScenarioTimeout);
-    summary_ = diffbot_test::readCsv(summary);
+    summary_ = diffbot_testing::readCsv(summary);
   }
 
   /// Reads goal_<name>.csv, checking the header, the column count and that every field is a number.
   static std::vector<std::vector<double>> readGoal(const std::string& name)
   {
     const std::string path = results_dir_ + "/goal_" + name + ".csv";
-    const CsvTable table = diffbot_test::readCsv(path);
+    const CsvTable table = diffbot_testing::readCsv(path);
     EXPECT_TRUE(table.ok) << "missing " << path;
     EXPECT_EQ(table.header_line, kGoalHeader) << path;
     std::vector<std::vector<double>> rows;
@@ -126,7 +126,7 @@ protected:
       std::vector<double> row(kGoalColumns, std::numeric_limits<double>::quiet_NaN());
       for (size_t c = 0; c < std::min(kGoalColumns, table.rows[i].size()); ++c)
       {
-        EXPECT_TRUE(diffbot_test::parseNumber(table.rows[i][c], row[c]))
+        EXPECT_TRUE(diffbot_testing::parseNumber(table.rows[i][c], row[c]))
             << path << " row " << i + 1 << " column " << table.header[c] << ": '" << table.rows[i][c] << "'";
       }
       rows.push_back(row);
@@ -146,7 +146,7 @@ protected:
   static double number(const std::vector<std::string>& row, int column)
   {
     double value = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_TRUE(diffbot_test::parseNumber(row.at(column), value)) << "'" << row.at(column) << "'";
+    EXPECT_TRUE(diffbot_testing::parseNumber(row.at(column), value)) << "'" << row.at(column) << "'";
     return value;
   }
 

@@ -28,10 +28,11 @@
 #error "DIFFBOT_CONTROLLER_YAML_PATH (the path of config/posture_controller.yaml) must be defined by CMake"
 #endif
 
-namespace diffbot_control
+namespace diffbot_testing
 {
-namespace test
-{
+using diffbot_control::ControllerParams;
+using diffbot_control::readControllerKeys;
+
 
 /// \brief The value of an environment variable when set and not empty, otherwise a default.
 inline std::string envOr(const char* name, const std::string& fallback)
@@ -137,5 +138,4 @@ inline int runTestsWithShippedConfig(int argc, char** argv, const std::vector<::
   return RUN_ALL_TESTS();
 }
 
-}  // namespace test
-}  // namespace diffbot_control
+}  // namespace diffbot_testing

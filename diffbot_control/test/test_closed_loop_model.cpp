@@ -25,7 +25,7 @@ namespace
 // The default controller settings, read from posture_controller.yaml and diffbot.yaml.
 ControllerParams defaultController()
 {
-  return test::shippedConfig().controller;
+  return diffbot_testing::shippedConfig().controller;
 }
 
 /// The default robot and the simulator's physics step, read from diffbot.yaml.
@@ -41,7 +41,7 @@ const ShippedRobot& shippedRobot()
   static const ShippedRobot shipped = [] {
     ShippedRobot s;
     diffbot_sim::RobotFile file;
-    s.error = diffbot_sim::loadRobotFile(test::shippedYamlPath(), file);
+    s.error = diffbot_sim::loadRobotFile(diffbot_testing::shippedYamlPath(), file);
     if (s.error.empty())
     {
       s.robot = file.params;
@@ -256,5 +256,5 @@ TEST(ClosedLoopModel, GoalWithOrientationIsReached)
 
 int main(int argc, char** argv)
 {
-  return diffbot_control::test::runTestsWithShippedConfig(argc, argv, { new diffbot_control::ShippedRobotEnvironment });
+  return diffbot_testing::runTestsWithShippedConfig(argc, argv, { new diffbot_control::ShippedRobotEnvironment });
 }

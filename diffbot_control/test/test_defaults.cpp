@@ -23,7 +23,7 @@ namespace
 
 const ControllerParams& shipped()
 {
-  return test::shippedConfig().controller;
+  return diffbot_testing::shippedConfig().controller;
 }
 
 TEST(Defaults, GainsInCodeAreTheYamls)
@@ -75,5 +75,5 @@ TEST(Defaults, RobotDefaultsInCodeAreTheDefaultRobots)
 
 int main(int argc, char** argv)
 {
-  return diffbot_control::test::runTestsWithShippedConfig(argc, argv);
+  return diffbot_testing::runTestsWithShippedConfig(argc, argv);
 }

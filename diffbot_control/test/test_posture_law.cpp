@@ -20,19 +20,19 @@ namespace
 // The default robot and gains: read from posture_controller.yaml and diffbot.yaml (shipped_config.h).
 const PostureGains& defaultGains()
 {
-  return test::shippedConfig().controller.gains;
+  return diffbot_testing::shippedConfig().controller.gains;
 }
 double wheelRadius()  // r [m]
 {
-  return test::shippedConfig().controller.wheel_radius;
+  return diffbot_testing::shippedConfig().controller.wheel_radius;
 }
 double wheelSeparation()  // L [m]
 {
-  return test::shippedConfig().controller.wheel_separation;
+  return diffbot_testing::shippedConfig().controller.wheel_separation;
 }
 double maxWheelSpeed()  // [rad/s]
 {
-  return test::shippedConfig().controller.limits.max_wheel_speed;
+  return diffbot_testing::shippedConfig().controller.limits.max_wheel_speed;
 }
 
 constexpr double kStep = 5.0e-3;            // integration step of the kinematic closed loop [s]
@@ -566,5 +566,5 @@ TEST(PostureGains, InvalidGainsAreRefusedNamingTheGain)
 
 int main(int argc, char** argv)
 {
-  return diffbot_control::test::runTestsWithShippedConfig(argc, argv);
+  return diffbot_testing::runTestsWithShippedConfig(argc, argv);
 }

@@ -47,7 +47,7 @@ void BM_ModelStepGenericRk4(benchmark::State& state)
   model.setWheelReferences(kCommand);
   for (auto _ : state)
   {
-    model.setState(diffbot_sim::test::previousStep(model, kStep));
+    model.setState(diffbot_testing::previousStep(model, kStep));
     benchmark::DoNotOptimize(model);
   }
   state.SetItemsProcessed(state.iterations());

@@ -5,10 +5,17 @@
 
 #include <cmath>
 
-namespace diffbot_sim
+namespace diffbot_testing
 {
-namespace test
-{
+using diffbot_sim::DiffDriveModel;
+using diffbot_sim::ModelParams;
+using diffbot_sim::ModelState;
+using diffbot_sim::rk4Step;
+using diffbot_sim::tractionForce;
+using diffbot_sim::wheelSpeedsFromBody;
+using diffbot_sim::WheelSpeeds;
+using diffbot_sim::wrapAngle;
+
 
 /**
  * \brief The model step as rk4Step() over DiffDriveModel::derivative(), the generic 7-vector RK4:
@@ -60,5 +67,4 @@ inline ModelState previousStep(const DiffDriveModel& model, double dt)
   return state;
 }
 
-}  // namespace test
-}  // namespace diffbot_sim
+}  // namespace diffbot_testing

@@ -383,8 +383,8 @@ TEST(DiffDriveModelStep, WrittenOutStepIsTheGenericRk4AndTheTextbookStepToRoundi
         ASSERT_TRUE(model.setWheelReferences(segment.reference));
         for (long i = 0; i < std::lround(segment.duration / dt); ++i, ++compared)
         {
-          const DiffDriveModel::Vector generic = DiffDriveModel::toVector(test::genericRk4Step(model, dt));
-          const DiffDriveModel::Vector textbook = DiffDriveModel::toVector(test::previousStep(model, dt));
+          const DiffDriveModel::Vector generic = DiffDriveModel::toVector(diffbot_testing::genericRk4Step(model, dt));
+          const DiffDriveModel::Vector textbook = DiffDriveModel::toVector(diffbot_testing::previousStep(model, dt));
           ASSERT_TRUE(model.step(dt));
           const DiffDriveModel::Vector got = DiffDriveModel::toVector(model.state());
           for (int k = 0; k < got.size(); ++k)
