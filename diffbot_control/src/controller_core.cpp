@@ -106,15 +106,33 @@ std::optional<std::string> ControllerCore::goalRefusal(int64_t now_ns) const
   {
     return "no odometry on " + odom_topic_ + " yet: a goal is not kept for a robot that is not there (is the base running?)";
   }
-  const double odom_age = nsToSeconds(now_ns - odom_received_ns_);
-  if (odom_age > params_.odom_timeout)
+  const std::optional<std::string> stale = staleOdometry(now_ns);
+  if (stale)
   {
-    std::ostringstream text;
-    text << "odometry on " << odom_topic_ << " is " << odom_age << " s old (odom_timeout " << params_.odom_timeout
-         << " s): a goal is not kept for a robot that is not there";
-    return text.str();
+    return *stale + ": a goal is not kept for a robot that is not there";
   }
   return std::nullopt;
+}
+
+std::optional<std::string> ControllerCore::staleOdometry(int64_t now_ns) const
+{
+  const double odom_age = nsToSeconds(now_ns - odom_received_ns_);
+  if (!(odom_age > params_.odom_timeout))
+  {
+    return std::nullopt;
+  }
+  std::ostringstream text;
+  text << "odometry on " << odom_topic_ << " is " << odom_age << " s old (odom_timeout " << params_.odom_timeout
+       << " s)";
+  return text.str();
+}
+
+void ControllerCore::idle(TickResult& result)
+{
+  result.has_errors = false;
+  result.status = ControlStatus::kIdle;
+  result.message = "no goal";
+  decideCommand(result, {}, false);
 }
 
 void ControllerCore::abortActive(TickResult& result, std::string text, int64_t now_ns)
@@ -215,17 +233,14 @@ TickResult ControllerCore::tick(int64_t now_ns)
     return keep(std::move(result));
   }
 
-  const double odom_age = nsToSeconds(now_ns - odom_received_ns_);
-  if (odom_age > params_.odom_timeout)
+  const std::optional<std::string> stale = staleOdometry(now_ns);
+  if (stale)
   {
-    std::ostringstream age;
-    age << "odometry on " << odom_topic_ << " is " << odom_age << " s old (odom_timeout " << params_.odom_timeout
-        << " s)";
-    const std::string text = age.str() + ": commanding zero until it returns";
+    const std::string text = *stale + ": commanding zero until it returns";
     if (driving_goal)
     {
       // The goal's end is the one warning: its text says why (the owner logs ends that abort).
-      abortActive(result, age.str() + ": the goal is not resumed when odometry returns", now_ns);
+      abortActive(result, *stale + ": the goal is not resumed when odometry returns", now_ns);
     }
     else if (!odom_stale_)
     {
@@ -245,9 +260,7 @@ TickResult ControllerCore::tick(int64_t now_ns)
 
   if (!active_)
   {
-    result.status = ControlStatus::kIdle;
-    result.message = "no goal";
-    decideCommand(result, {}, false);
+    idle(result);
     return keep(std::move(result));
   }
 
@@ -288,10 +301,7 @@ TickResult ControllerCore::tick(int64_t now_ns)
          << " s): rho " << result.errors.rho << " m, yaw error " << result.errors.yaw_error
          << " rad; is the robot blocked, or its base not taking commands?";
     abortActive(result, text.str(), now_ns);
-    result.has_errors = false;
-    result.status = ControlStatus::kIdle;
-    result.message = "no goal";
-    decideCommand(result, {}, false);
+    idle(result);
     return keep(std::move(result));
   }
 

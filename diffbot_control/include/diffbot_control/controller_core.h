@@ -260,6 +260,11 @@ private:
   GoalEnd endOf(const ActiveGoal& goal, GoalOutcome outcome, std::string text, int64_t now_ns) const;
   /// Ends the active goal, not yet reached, as aborted at `now_ns` into `result` (no goal after it).
   void abortActive(TickResult& result, std::string text, int64_t now_ns);
+  /// "odometry on <topic> is <age> s old (odom_timeout <t> s)" when the latest odometry arrived
+  /// more than odom_timeout before `now_ns`, otherwise none.
+  std::optional<std::string> staleOdometry(int64_t now_ns) const;
+  /// Makes `result` an IDLE tick: no goal, no errors, a zero command (once).
+  void idle(TickResult& result);
   /// Fills the command fields of `result` and keeps driving_.
   void decideCommand(TickResult& result, const WheelCommand& command, bool driving);
   /// Keeps the status and message of `result` as the latest and returns it.
