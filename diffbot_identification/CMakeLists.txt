@@ -54,8 +54,16 @@ add_executable(excite_driver src/excite_driver.cpp src/excite_driver_node.cpp)
 target_link_libraries(excite_driver ${PROJECT_NAME}_excitation ${catkin_LIBRARIES})
 add_dependencies(excite_driver ${catkin_EXPORTED_TARGETS})
 
-# ROS-free fit of the model's parameter groups (src/identification.h) on diffbot_sim_core.
-add_library(${PROJECT_NAME}_fit STATIC src/identification.cpp)
+# ROS-free fit of the model's parameter groups (src/identification.h) on diffbot_sim_core: the
+# residual model and replay, Levenberg-Marquardt with covariance, the equation-error start, the
+# checks of a run, and the pipeline identify() with splitIntoKeys() and validate().
+add_library(${PROJECT_NAME}_fit STATIC
+  src/identification.cpp
+  src/levenberg_marquardt.cpp
+  src/residuals.cpp
+  src/run_checks.cpp
+  src/start_estimate.cpp
+)
 target_link_libraries(${PROJECT_NAME}_fit ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_fit ${catkin_EXPORTED_TARGETS})
 
