@@ -10,9 +10,7 @@
 #include "run_checks.h"
 #include "start_estimate.h"
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace
 {
@@ -517,5 +515,4 @@ Validation validate(const ModelParams& params, const RunData& data, double max_s
   return out;
 }
 
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

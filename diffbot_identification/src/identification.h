@@ -20,10 +20,16 @@
 #include "diffbot_sim/diff_drive_model.h"
 #include "diffbot_sim/model_params.h"
 
-namespace diffbot_sim
+namespace diffbot_identification
 {
-namespace identification
-{
+// The model the fit is of (diffbot_sim's core), by its own names.
+using diffbot_sim::DiffDriveModel;
+using diffbot_sim::ModelParams;
+using diffbot_sim::ModelState;
+using diffbot_sim::BodyVelocity;
+using diffbot_sim::wheelSpeedsFromBody;
+using diffbot_sim::WheelSpeeds;
+using diffbot_sim::wrapAngle;
 
 /// \brief A wheel reference that holds from `time` until the next one.
 struct Reference
@@ -226,5 +232,4 @@ struct Validation
  */
 Validation validate(const ModelParams& params, const RunData& data, double max_step = kDefaultMaxStep);
 
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace detail
 {
@@ -134,5 +132,4 @@ double standardError(const Eigen::MatrixXd& cov, const Eigen::VectorXd& gradient
 }
 
 }  // namespace detail
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

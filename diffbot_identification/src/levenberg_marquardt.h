@@ -7,9 +7,7 @@
 
 #include "residuals.h"
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace detail
 {
@@ -45,5 +43,4 @@ Eigen::MatrixXd covariance(const Fit& fit);
 double standardError(const Eigen::MatrixXd& cov, const Eigen::VectorXd& gradient);
 
 }  // namespace detail
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

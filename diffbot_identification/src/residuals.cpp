@@ -5,9 +5,7 @@
 #include <limits>
 #include <sstream>
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace
 {
@@ -283,5 +281,4 @@ std::vector<Prediction> replay(const ModelParams& params, const RunData& data, c
   return out;
 }
 
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

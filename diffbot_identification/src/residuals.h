@@ -9,9 +9,7 @@
 
 #include "identification.h"
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace detail
 {
@@ -132,5 +130,4 @@ private:
 };
 
 }  // namespace detail
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -4,9 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace detail
 {
@@ -86,5 +84,4 @@ std::string checkRun(const RunData& data, double r, double track, const Problem&
 }
 
 }  // namespace detail
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

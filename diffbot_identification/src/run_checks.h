@@ -8,9 +8,7 @@
 
 #include "residuals.h"
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace detail
 {
@@ -37,5 +35,4 @@ int saturatedSamples(const std::vector<Prediction>& pred, const RunData& data, d
                      double& max_error);
 
 }  // namespace detail
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -5,9 +5,7 @@
 #include <limits>
 #include <vector>
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace detail
 {
@@ -193,5 +191,4 @@ double effortGainStart(const Problem& problem, const Layout& l, const Eigen::Vec
 }
 
 }  // namespace detail
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -7,9 +7,7 @@
 
 #include "residuals.h"
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace detail
 {
@@ -48,5 +46,4 @@ double effortGainStart(const Problem& problem, const Layout& l, const Eigen::Vec
                        double r);
 
 }  // namespace detail
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

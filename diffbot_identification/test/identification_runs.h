@@ -12,12 +12,12 @@
 #include "diffbot_sim/diff_drive_model.h"
 #include "identification.h"
 
-namespace diffbot_sim
+namespace diffbot_testing
 {
-namespace test
-{
-
-using diffbot_testing::defaultParams;
+using diffbot_sim::DiffDriveModel;
+using diffbot_sim::ModelParams;
+using diffbot_sim::ModelState;
+using diffbot_sim::WheelSpeeds;
 
 /// Heavier: three times the chassis, heavier wheels and motors (inertias of the same shapes scaled).
 inline ModelParams heavierRobot()
@@ -82,9 +82,9 @@ constexpr double kJumpMinFraction = 0.5;
  *        Samples are recorded before the reference of the same instant is applied, as the
  *        simulator publishes before it takes the command of that tick.
  */
-inline identification::RunData simulateRun(const ModelParams& truth, const RunSpec& spec)
+inline diffbot_identification::RunData simulateRun(const ModelParams& truth, const RunSpec& spec)
 {
-  identification::RunData data;
+  diffbot_identification::RunData data;
   data.has_effort = true;
   DiffDriveModel model(truth);
   std::mt19937 rng(spec.seed);
@@ -110,7 +110,7 @@ inline identification::RunData simulateRun(const ModelParams& truth, const RunSp
   for (int k = 0; k <= samples; ++k)
   {
     const double t = k * spec.sample_period;
-    identification::Measurement s;
+    diffbot_identification::Measurement s;
     const ModelState& st = model.state();
     s.time = t;
     s.v = st.v;
@@ -179,5 +179,4 @@ inline identification::RunData simulateRun(const ModelParams& truth, const RunSp
   return data;
 }
 
-}  // namespace test
-}  // namespace diffbot_sim
+}  // namespace diffbot_testing

@@ -13,16 +13,16 @@
 #include "identification.h"
 #include "identification_runs.h"
 
-namespace diffbot_sim
+namespace diffbot_identification
 {
 namespace
 {
-using identification::Groups;
-using identification::Options;
-using identification::Result;
-using identification::RunData;
-using test::RunSpec;
-using test::simulateRun;
+using diffbot_identification::Groups;
+using diffbot_identification::Options;
+using diffbot_identification::Result;
+using diffbot_identification::RunData;
+using diffbot_testing::RunSpec;
+using diffbot_testing::simulateRun;
 
 constexpr double kNoiseFreeTolerance = 0.01;  ///< every determined group within 1 % on noise-free data [-]
 constexpr double kNoisyTolerance = 0.05;      ///< ... within 5 % with noise [-]
@@ -48,8 +48,8 @@ std::vector<Robot> robots()
 {
   // The stronger motors make m_c d / K_in, the size of the omega^2 and omega v effects on the
   // wheel errors, three times smaller than the other robots': with noise it is not determined.
-  return { { "heavier", test::heavierRobot(), true }, { "com_ahead", test::comAheadRobot(), true },
-           { "stronger", test::strongerRobot(), false } };
+  return { { "heavier", diffbot_testing::heavierRobot(), true }, { "com_ahead", diffbot_testing::comAheadRobot(), true },
+           { "stronger", diffbot_testing::strongerRobot(), false } };
 }
 
 Options massOptions(const ModelParams& truth)
@@ -77,7 +77,7 @@ double expectGroups(const Result& result, const ModelParams& truth, double toler
                     bool noisy_com_may_be_undetermined = false)
 {
   EXPECT_TRUE(result.error.empty()) << label << ": " << result.error;
-  const Groups want = identification::groupsOf(truth);
+  const Groups want = diffbot_identification::groupsOf(truth);
   // m_c d/M is a weak effect (the omega^2 and omega v terms): with noise it may be reported as
   // not determined, but then it must say so, and when determined it must be within the bound.
   EXPECT_TRUE(result.com_determined || noisy_com_may_be_undetermined) << label;
@@ -137,10 +137,10 @@ constexpr double kNoisyPathBound = 0.03;
 /// kept), replayed against the noise-free run: the largest distance from the path it took.
 double pathError(const Result& result, const ModelParams& truth, const RunSpec& clean, const std::string& label)
 {
-  const identification::Split split = identification::splitIntoKeys(result, diffbot_testing::defaultParams<ModelParams>(), {});
+  const diffbot_identification::Split split = diffbot_identification::splitIntoKeys(result, diffbot_testing::defaultParams<ModelParams>(), {});
   EXPECT_TRUE(split.error.empty()) << split.error;
   EXPECT_EQ(split.source.size(), 10u);
-  const identification::Validation v = identification::validate(split.params, simulateRun(truth, clean));
+  const diffbot_identification::Validation v = diffbot_identification::validate(split.params, simulateRun(truth, clean));
   std::printf("%-24s path %.2f m: largest position error %.1e m, at the end %.1e m and %.1e rad\n", label.c_str(),
               v.path_length, v.max_position_error, v.final_position_error, v.final_yaw_error);
   return v.max_position_error;
@@ -154,14 +154,14 @@ TEST(Identification, NoiseFreeWithinOnePercent)
     const RunData data = simulateRun(robot.params, noiseFreeSpec());
     const ModelParams& p = robot.params;
     // The groups alone: no absolute values.
-    const Result groups = identification::identify(data, p.wheel_radius, p.wheel_separation, {});
+    const Result groups = diffbot_identification::identify(data, p.wheel_radius, p.wheel_separation, {});
     expectGroups(groups, p, kNoiseFreeTolerance, label);
     for (const auto& e : groups.absolute_table)
     {
       EXPECT_FALSE(e.determined) << e.name;
     }
     // With the true config the split gives the true robot.
-    const identification::Split split = identification::splitIntoKeys(groups, p, {});
+    const diffbot_identification::Split split = diffbot_identification::splitIntoKeys(groups, p, {});
     ASSERT_TRUE(split.error.empty()) << split.error;
     EXPECT_NEAR(split.params.chassis_mass, p.chassis_mass, kNoiseFreeTolerance * p.chassis_mass);
     EXPECT_NEAR(split.params.com_offset, p.com_offset, kNoiseFreeTolerance * std::abs(p.com_offset));
@@ -170,7 +170,7 @@ TEST(Identification, NoiseFreeWithinOnePercent)
     EXPECT_NEAR(split.params.max_traction_force, p.max_traction_force, kNoiseFreeTolerance * p.max_traction_force);
     EXPECT_LT(pathError(groups, p, noiseFreeSpec(), label), kNoiseFreePathBound);
     // The mass and the wheel inertia fix the absolute values (the fit is the same).
-    const Result mass = identification::identify(data, p.wheel_radius, p.wheel_separation, massOptions(p));
+    const Result mass = diffbot_identification::identify(data, p.wheel_radius, p.wheel_separation, massOptions(p));
     expectAbsolute(mass, p, kNoiseFreeTolerance, label + " mass");
   }
 }
@@ -184,7 +184,7 @@ TEST(Identification, NoisyWithinFivePercent)
     spec.noise_fraction = kNoiseFraction;
     const RunData data = simulateRun(robot.params, spec);
     const ModelParams& p = robot.params;
-    const Result result = identification::identify(data, p.wheel_radius, p.wheel_separation, massOptions(p));
+    const Result result = diffbot_identification::identify(data, p.wheel_radius, p.wheel_separation, massOptions(p));
     expectGroups(result, p, kNoisyTolerance, label, !robot.com_determined_with_noise);
     EXPECT_EQ(result.com_determined, robot.com_determined_with_noise) << label;
     expectAbsolute(result, p, kNoisyTolerance, label + " mass");
@@ -204,7 +204,7 @@ TEST(Identification, EffortGivesTheAbsoluteValues)
       spec.noise_fraction = noise;
       const RunData data = simulateRun(robot.params, spec);
       const Result result =
-          identification::identify(data, robot.params.wheel_radius, robot.params.wheel_separation, options);
+          diffbot_identification::identify(data, robot.params.wheel_radius, robot.params.wheel_separation, options);
       const double tolerance = noise > 0.0 ? kNoisyTolerance : kNoiseFreeTolerance;
       const std::string label = std::string(robot.name) + (noise > 0.0 ? " effort noisy" : " effort");
       expectGroups(result, robot.params, tolerance, label, noise > 0.0 && !robot.com_determined_with_noise);
@@ -215,14 +215,14 @@ TEST(Identification, EffortGivesTheAbsoluteValues)
 
 TEST(Identification, RunThatNeverSaturatesLeavesFmaxNotDetermined)
 {
-  const ModelParams truth = test::heavierRobot();
+  const ModelParams truth = diffbot_testing::heavierRobot();
   RunSpec spec;
   spec.saturate = false;
   spec.noise_fraction = kNoiseFraction;
   const RunData data = simulateRun(truth, spec);
   Options options;
   options.use_effort = true;
-  const Result result = identification::identify(data, truth.wheel_radius, truth.wheel_separation, options);
+  const Result result = diffbot_identification::identify(data, truth.wheel_radius, truth.wheel_separation, options);
   ASSERT_TRUE(result.error.empty()) << result.error;
   EXPECT_FALSE(result.saturation_determined);
   ASSERT_EQ(result.group_table.size(), 4u);
@@ -235,7 +235,7 @@ TEST(Identification, RunThatNeverSaturatesLeavesFmaxNotDetermined)
   // The lower bound it states is below the truth (the run stayed below saturation).
   EXPECT_LT(result.max_wheel_error, truth.max_traction_force / truth.wheel_loop_gain);
   // The other groups are still determined within the noisy bound.
-  const Groups want = identification::groupsOf(truth);
+  const Groups want = diffbot_identification::groupsOf(truth);
   EXPECT_LT(relativeError(result.groups.gain_over_mass, want.gain_over_mass), kNoisyTolerance);
   EXPECT_LT(relativeError(result.groups.gain_over_inertia, want.gain_over_inertia), kNoisyTolerance);
   EXPECT_LT(relativeError(result.absolute_table[0].value, truth.wheel_loop_gain), kNoisyTolerance);
@@ -243,9 +243,9 @@ TEST(Identification, RunThatNeverSaturatesLeavesFmaxNotDetermined)
 
 TEST(Identification, BadRunsFailWithOneLine)
 {
-  const ModelParams truth = test::comAheadRobot();
+  const ModelParams truth = diffbot_testing::comAheadRobot();
   auto expectError = [&](const RunData& data, double r, double track, const std::string& words) {
-    const Result result = identification::identify(data, r, track, {});
+    const Result result = diffbot_identification::identify(data, r, track, {});
     EXPECT_NE(result.error.find(words), std::string::npos) << result.error;
     EXPECT_EQ(result.error.find('\n'), std::string::npos) << result.error;
   };
@@ -278,14 +278,14 @@ TEST(Identification, BadRunsFailWithOneLine)
   no_effort.has_effort = false;
   Options options;
   options.use_effort = true;
-  const Result result = identification::identify(no_effort, truth.wheel_radius, truth.wheel_separation, options);
+  const Result result = diffbot_identification::identify(no_effort, truth.wheel_radius, truth.wheel_separation, options);
   EXPECT_NE(result.error.find("effort"), std::string::npos) << result.error;
 }
 
 TEST(Identification, VelocityOnlyStepsGiveTheSameVelocities)
 {
   // The fit replays v, omega alone (DiffDriveModel::stepVelocities): the same numbers as step().
-  const ModelParams p = test::comAheadRobot();
+  const ModelParams p = diffbot_testing::comAheadRobot();
   DiffDriveModel full(p);
   DiffDriveModel fast(p);
   constexpr double kStep = 1.0e-3;       // [s]
@@ -305,4 +305,4 @@ TEST(Identification, VelocityOnlyStepsGiveTheSameVelocities)
 }
 
 }  // namespace
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -24,11 +24,11 @@
 #include "../src/identify/run_bag.h"
 #include "identification_runs.h"
 
-namespace diffbot_sim
+namespace diffbot_identification
 {
 namespace
 {
-using identification::RunData;
+using diffbot_identification::RunData;
 
 /// Bag times start here, as a simulator's /clock would not start at 0 [s].
 constexpr double kBagStart = 100.0;
@@ -134,18 +134,18 @@ ToolRun runTool(const std::string& command, const std::string& dir)
 TEST(IdentifyBag, WithoutOdomFailsWithOneLine)
 {
   TempDir dir;
-  test::RunSpec spec;
+  diffbot_testing::RunSpec spec;
   spec.duration = 3.0;
-  const RunData data = test::simulateRun(test::comAheadRobot(), spec);
+  const RunData data = diffbot_testing::simulateRun(diffbot_testing::comAheadRobot(), spec);
   const std::string bag = dir.path + "/no_odom.bag";
   writeBag(bag, data, false);
 
-  const auto run = identification::readRunBag(bag, {}, 0.033, 0.16);
+  const auto run = diffbot_identification::readRunBag(bag, {}, 0.033, 0.16);
   EXPECT_NE(run.error.find("/odom"), std::string::npos) << run.error;
   EXPECT_EQ(run.error.find('\n'), std::string::npos) << run.error;
 
   const std::string config = dir.path + "/robot.yaml";
-  writeConfig(config, test::comAheadRobot());
+  writeConfig(config, diffbot_testing::comAheadRobot());
   const ToolRun tool = runTool(std::string(IDENTIFY_EXE) + " '" + bag + "' --config '" + config + "'", dir.path);
   EXPECT_EQ(tool.status, 1);
   EXPECT_TRUE(tool.out.empty()) << tool.out;
@@ -157,8 +157,8 @@ TEST(IdentifyBag, WithoutOdomFailsWithOneLine)
 TEST(IdentifyBag, FittedRobotFileReproducesThePath)
 {
   TempDir dir;
-  const ModelParams truth = test::strongerRobot();
-  const RunData data = test::simulateRun(truth, test::RunSpec{});
+  const ModelParams truth = diffbot_testing::strongerRobot();
+  const RunData data = diffbot_testing::simulateRun(truth, diffbot_testing::RunSpec{});
   const std::string bag = dir.path + "/run.bag";
   writeBag(bag, data, true);
   // The config the run is fitted from: the default robot (other K_in, F_max).
@@ -176,7 +176,7 @@ TEST(IdentifyBag, FittedRobotFileReproducesThePath)
   // Every key of a robot file, each with a comment; the fitted absolute values are the truth's.
   RobotFile file;
   ASSERT_EQ(loadRobotFile(fitted, file), "");
-  for (const std::string& key : identification::robotFileKeys())
+  for (const std::string& key : diffbot_identification::robotFileKeys())
   {
     EXPECT_TRUE(file.keys.hasMember(key)) << key;
   }
@@ -211,4 +211,4 @@ TEST(IdentifyBag, FittedRobotFileReproducesThePath)
 }
 
 }  // namespace
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

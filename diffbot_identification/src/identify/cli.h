@@ -14,10 +14,10 @@
 
 #include "run_bag.h"
 
-namespace diffbot_sim
+namespace diffbot_identification
 {
-namespace identification
-{
+using diffbot_sim::loadRobotFile;
+using diffbot_sim::RobotFile;
 
 /// \brief Arguments both tools take.
 struct CommonArgs
@@ -206,5 +206,4 @@ inline std::optional<int> startTool(const std::string& tool, const char* usage, 
   return std::nullopt;
 }
 
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -19,8 +19,7 @@
 
 namespace
 {
-using namespace diffbot_sim::identification;
-using diffbot_sim::RobotFile;
+using namespace diffbot_identification;
 
 constexpr const char* kTool = "identify";
 /// Significant digits of a standard error in the table [-].

@@ -11,9 +11,7 @@
 #include <map>
 #include <sstream>
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace
 {
@@ -213,5 +211,4 @@ BagRun readRunBag(const std::string& path, const BagTopics& topics, double r, do
   return run;
 }
 
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -7,9 +7,7 @@
 
 #include "identification.h"
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 
 /// \brief Topics and joint names of a run's bag.
@@ -48,5 +46,4 @@ struct BagRun
  */
 BagRun readRunBag(const std::string& path, const BagTopics& topics, double wheel_radius, double wheel_separation);
 
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -20,8 +20,7 @@
 
 namespace
 {
-using namespace diffbot_sim::identification;
-using diffbot_sim::RobotFile;
+using namespace diffbot_identification;
 
 constexpr const char* kTool = "validate";
 constexpr int kExitOverBound = 3;

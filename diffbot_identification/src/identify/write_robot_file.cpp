@@ -8,9 +8,7 @@
 #include <iomanip>
 #include <sstream>
 
-namespace diffbot_sim
-{
-namespace identification
+namespace diffbot_identification
 {
 namespace
 {
@@ -38,7 +36,7 @@ const std::vector<std::string>& physicalKeys()
 {
   static const std::vector<std::string> keys = [] {
     std::vector<std::string> k;
-    for (const ModelParamKey& key : modelParamKeys())
+    for (const diffbot_sim::ModelParamKey& key : diffbot_sim::modelParamKeys())
     {
       k.push_back(key.name);
     }
@@ -86,7 +84,7 @@ std::string writeRobotFile(const std::string& path, const RobotFile& config, con
     text << "# " << line << "\n";
   }
   text << "\n# ---- physical model (paper section II) ----\n";
-  for (const auto& [name, member] : modelParamKeys())
+  for (const auto& [name, member] : diffbot_sim::modelParamKeys())
   {
     const auto it = source.find(name);
     text << "# " << name << ": " << (it == source.end() ? "the config" : it->second) << "\n";
@@ -114,5 +112,4 @@ std::string writeRobotFile(const std::string& path, const RobotFile& config, con
   return {};
 }
 
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-namespace diffbot_sim
+namespace diffbot_identification
 {
-namespace identification
-{
+using diffbot_sim::ModelParams;
+using diffbot_sim::RobotFile;
 
 /// \brief The physical keys of a robot file, in the order diffbot.yaml lists them.
 const std::vector<std::string>& physicalKeys();
@@ -30,5 +30,4 @@ const std::vector<std::string>& robotFileKeys();
 std::string writeRobotFile(const std::string& path, const RobotFile& config, const ModelParams& params,
                            const std::map<std::string, std::string>& source, const std::vector<std::string>& header);
 
-}  // namespace identification
-}  // namespace diffbot_sim
+}  // namespace diffbot_identification
