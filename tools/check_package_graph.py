@@ -3,6 +3,8 @@
 one capability, one package; a package depends only on those of its row, test dependencies aside):
 
     tools/check_package_graph.py [repo root]      prints each violation; exit 1 if there is one
+    tools/check_package_graph.py --within <repo root> <package>...
+        prints each non-test dependency of those packages on another of ours; exit 1 if there is one
 
 Three rules, over every <package>/ folder of the root that has a package.xml:
 1. package.xml: a dependency other than <test_depend> on one of our packages is in ALLOWED.
@@ -49,12 +51,28 @@ def check_manifest(name, deps, ours):
     allowed = ALLOWED.get(name)
     if allowed is None:
         return [f'{name}/package.xml: {name} is not a package of the layout (tools/check_package_graph.py ALLOWED)']
-    for tag, names in deps.items():
-        if tag == 'test_depend':
-            continue
-        for dep in sorted(names & ours - allowed - {name}):
-            problems.append(f'{name}/package.xml: <{tag}>{dep}</{tag}>: {name} may depend only on '
-                            f'{", ".join(sorted(allowed)) or "none of ours"} (test dependencies aside)')
+    for tag, dep in non_test_dependencies(deps, ours - allowed - {name}):
+        problems.append(f'{name}/package.xml: <{tag}>{dep}</{tag}>: {name} may depend only on '
+                        f'{", ".join(sorted(allowed)) or "none of ours"} (test dependencies aside)')
+    return problems
+
+
+def non_test_dependencies(deps, among):
+    """(tag, name) of each dependency of deps on a package of among, test dependencies aside."""
+    return [(tag, dep) for tag, names in deps.items() if tag != 'test_depend'
+            for dep in sorted(names & among)]
+
+
+def outside(root, names):
+    """The non-test dependencies of the packages names (folders of root) on our other packages,
+    one line each: what a workspace of those packages alone lacks (tools/standalone_build.sh).
+    A catkin build does not notice one that no CMakeLists finds."""
+    ours = {p.parent.name for p in Path(root).glob('*/package.xml')}
+    problems = []
+    for name in sorted(names):
+        deps = dependencies(Path(root) / name / 'package.xml')
+        for tag, dep in non_test_dependencies(deps, ours - set(names)):
+            problems.append(f'{name}/package.xml: <{tag}>{dep}</{tag}>: {dep} is not among {", ".join(sorted(names))}')
     return problems
 
 
@@ -113,6 +131,11 @@ def check(root):
 
 
 def main(argv):
+    if len(argv) > 2 and argv[1] == '--within':
+        problems = outside(argv[2], argv[3:])
+        for problem in problems:
+            print(problem)
+        return 1 if problems else 0
     root = Path(argv[1] if len(argv) > 1 else Path(__file__).resolve().parent.parent)
     packages, problems = check(root)
     for problem in problems:

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Tests of tools/check_package_graph.py: the repository as it is passes; a copy with one violation
-injected (an include, a package.xml dependency, a CMake path into another package) fails, naming it.
+injected (an include, a package.xml dependency, a CMake path into another package) fails, naming it;
+the dependencies a workspace of some packages alone lacks (--within).
 
   tools/test_check_package_graph.py                          text output
   tools/test_check_package_graph.py --gtest_output=xml:FILE  JUnit XML (rosunit.unitrun)
@@ -72,6 +73,18 @@ class PackageGraphTest(unittest.TestCase):
         self.assertEqual(len(problems), 1, problems)
         self.assertIn('diffbot_sim/package.xml', problems[0])
         self.assertIn('diffbot_control', problems[0])
+
+    def test_a_workspace_lacks_only_what_its_packages_declare_beyond_tests(self):
+        sim_alone = ['diffbot_msgs', 'diffbot_description', 'diffbot_testing', 'diffbot_sim']
+        self.assertEqual(check_package_graph.outside(ROOT, sim_alone), [])
+        self.assertEqual(check_package_graph.outside(ROOT, ['diffbot_msgs', 'diffbot_testing', 'diffbot_control']), [])
+        manifest = self.work / 'diffbot_sim/package.xml'
+        manifest.write_text(manifest.read_text().replace(
+            '<depend>diffbot_msgs</depend>', '<depend>diffbot_msgs</depend>\n  <depend>diffbot_control</depend>'))
+        problems = check_package_graph.outside(self.work, sim_alone)
+        self.assertEqual(len(problems), 1, problems)
+        self.assertIn('<depend>diffbot_control</depend>', problems[0])
+        self.assertEqual(len(check_package_graph.outside(self.work, ['diffbot_sim'])), 2)  # and diffbot_msgs
 
     def test_a_cmake_path_into_another_package_fails(self):
         self.append('diffbot_control/CMakeLists.txt',
