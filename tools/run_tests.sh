@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Runs every test of the workspace (built by tools/setup.sh): catkin_lint, the gtests and the
-# rostests, the summariser's own tests, the fuzz targets, the bench smoke run, the controller built
-# and tested alone, and the two-host cases. The last line is "N passed, N failed, N skipped", counted by tools/summarize_results.py
+# rostests, the summariser's own tests, the fuzz targets, the bench smoke run, the controller and the
+# simulator each built and tested alone, and the two-host cases. The last line is "N passed, N failed, N skipped", counted by tools/summarize_results.py
 # from the JUnit XML results, after the skipped cases (with their reasons) and the failures.
 #
 # Every registered test must leave a result, or the run fails naming it: the expected set is
 # what catkin registered (the build's CTestTestfile.cmake files) plus what the scripts list
-# (tools/fuzz.sh --list, tools/standalone_controller.sh --list, tools/two_host_test.sh --list)
+# (tools/fuzz.sh --list, tools/standalone_build.sh <check> --list, tools/two_host_test.sh --list)
 # plus the cases this script writes itself.
 # A test build that fails is a failed case naming the files the compiler rejected; the tests
 # that did build still run. Exit code: 0 when every expected result is there and nothing failed.
@@ -148,13 +148,17 @@ else
   echo "bench smoke: FAILED, log in $bench_log"
 fi
 
-# 7b. The controller stands alone: diffbot_msgs + diffbot_testing + diffbot_control in a workspace of their own,
-#     their gtests and the node's rostest there.
-while read -r file; do
-  expect_result "$file" "standalone controller $file"
-done < <("$root/tools/standalone_controller.sh" --list)
-"$root/tools/standalone_controller.sh" "$results" "$ws/../standalone" >"$ws/standalone.log" 2>&1
-echo "controller alone (diffbot_msgs + diffbot_testing + diffbot_control): log in $ws/../standalone"
+# 7b. The controller and the simulator each stand alone (tools/standalone_build.sh): the controller
+#     with diffbot_msgs + diffbot_testing, the simulator with diffbot_msgs + diffbot_description +
+#     diffbot_testing, each in a workspace of its own; their gtests and the package's rostests there.
+mapfile -t alone_checks < <("$root/tools/standalone_build.sh" --checks)
+for check in "${alone_checks[@]}"; do
+  while read -r file; do
+    expect_result "$file" "standalone $check $file"
+  done < <("$root/tools/standalone_build.sh" "$check" --list)
+  "$root/tools/standalone_build.sh" "$check" "$results" "$ws/../standalone_$check" >"$ws/standalone_$check.log" 2>&1
+  echo "$("$root/tools/standalone_build.sh" "$check" --describe): log in $ws/../standalone_$check"
+done
 
 # 8. The four-point experiment on two hosts (network namespaces, one master); the script writes
 #    its cases itself (skipped with their reason where no namespace or impairment can be had).

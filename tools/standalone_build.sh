@@ -1,27 +1,83 @@
 #!/usr/bin/env bash
-# The controller stands alone: builds diffbot_msgs and diffbot_control (with diffbot_testing, the
-# header-only kit its rostests share) in a workspace of their own (no diffbot_sim, no diffbot_bringup), in an environment that sees no other workspace, runs the
-# controller's gtests there and the node's rostest against its fake world (the node runs without
-# the simulator). Writes JUnit results for tools/run_tests.sh:
-#   tools/standalone_controller.sh <results dir> <workspace dir>
-#   tools/standalone_controller.sh --list      the result files it writes, one per line
+# A package stands alone: builds it with only the packages it needs in a workspace of their own,
+# in an environment that sees no other workspace (a hidden dependency fails the build), runs the
+# gtests of those packages there and the package's rostests (each needs nothing beyond them).
+# Writes JUnit results for tools/run_tests.sh into <results dir>/standalone_<check>/:
+#   tools/standalone_build.sh <check> <results dir> <workspace dir>
+#   tools/standalone_build.sh <check> --list   the result files it writes (relative to <results
+#                                              dir>), one per line
+#   tools/standalone_build.sh <check> --describe  what stands alone, with which packages (one line)
+#   tools/standalone_build.sh --checks         the checks, one per line
+# The checks (the packages of each, their gtests and rostests: check_definition below):
+#   controller  diffbot_msgs + diffbot_testing + diffbot_control: no simulator, no robot
+#               description; the node's rostest against its fake world
+#   sim         diffbot_msgs + diffbot_description + diffbot_testing + diffbot_sim: no
+#               controller; the simulator's rostests with the robot of diffbot_description
+# diffbot_testing, the header-only kit (on diffbot_msgs only) that every package's tests share, is
+# in both: their test code includes it (find_package(diffbot_testing REQUIRED) in their tests).
+# Every master and node runs in a network namespace of its own (tools/private_ros.sh).
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export PATH="/usr/bin:/bin:$PATH"
-gtests=(test_planar test_posture_law test_defaults)  # the gtests of the two packages (no master)
-if [ "${1:-}" = --list ]; then
-  echo "standalone/build.xml"
-  for t in "${gtests[@]}"; do echo "standalone/$t.xml"; done
-  echo "standalone/node.xml"
+checks=(controller sim)
+
+# check_definition <check>: sets what (for run_tests.sh's line), packages, gtests (the gtests of
+# those packages that need no master) and rostests (<package>/<launch file name without .test>,
+# whose <test test-name> is that name too).
+check_definition() {
+  case "$1" in
+    controller)
+      what="controller alone"
+      packages=(diffbot_msgs diffbot_testing diffbot_control)
+      gtests=(test_planar test_posture_law test_defaults)
+      rostests=(diffbot_control/posture_controller_node)
+      ;;
+    sim)
+      what="simulator alone"
+      packages=(diffbot_msgs diffbot_description diffbot_testing diffbot_sim)
+      gtests=(test_planar description_urdf_test test_diff_drive_model test_diagnostic_names test_long_run)
+      rostests=(diffbot_sim/sim_integration diffbot_sim/sim_conflict diffbot_sim/sim_drop_in
+        diffbot_sim/sim_drop_in_no_tf)
+      ;;
+    *)
+      echo "standalone_build.sh: no check '$1' (the checks: ${checks[*]})" >&2
+      exit 2
+      ;;
+  esac
+}
+
+if [ "${1:-}" = --checks ]; then
+  printf '%s\n' "${checks[@]}"
   exit 0
 fi
-results="$1"
-ws="$2"
-out="$results/standalone"
+usage() { sed -n '6,10p' "${BASH_SOURCE[0]}" >&2; exit 2; }
+[ $# -ge 2 ] || usage
+check="$1"
+check_definition "$check"
+suite="standalone_$check"
+alone="$(printf '%s\n' "${packages[@]}" | paste -sd ' ' - | sed 's/ / + /g')"
+if [ "$2" = --describe ]; then
+  echo "$what ($alone)"
+  exit 0
+fi
+if [ "$2" = --list ]; then
+  echo "$suite/build.xml"
+  for t in "${gtests[@]}"; do echo "$suite/$t.xml"; done
+  for r in "${rostests[@]}"; do echo "$suite/${r#*/}.xml"; done
+  exit 0
+fi
+[ $# -eq 3 ] || usage
+# shellcheck source=private_ros.sh
+source "$root/tools/private_ros.sh"
+private_ros "$0" "$@"
+# Absolute: the test nodes of the rostests write into ROS_TEST_RESULTS_DIR from a folder of their own.
+results="$(realpath -m "$2")"
+ws="$(realpath -m "$3")"
+out="$results/$suite"
 mkdir -p "$out"
 rm -rf "$ws"
 mkdir -p "$ws"
-junit() { /usr/bin/python3 "$root/tools/junit.py" "$out/$1" "standalone" "$2" "$3" "$4" "$5" "$6" ""; }
+junit() { /usr/bin/python3 "$root/tools/junit.py" "$out/$1" "$suite" "$2" "$3" "$4" "$5" "$6" ""; }
 
 # A clean environment: only the system's ROS (Debian installs it in /usr), none of our other
 # workspaces on CMAKE_PREFIX_PATH or ROS_PACKAGE_PATH, so a hidden dependency would fail the build.
@@ -32,21 +88,34 @@ for var in ROS_MASTER_URI ROS_IP ROS_HOSTNAME DIFFBOT_PRIVATE_ROS; do
   [ -z "${!var:-}" ] || clean_env+=("$var=${!var}")
 done
 start=$SECONDS
-if "${clean_env[@]}" SKIP_INSTALL=1 DIFFBOT_WS="$ws" DIFFBOT_PACKAGES="diffbot_msgs diffbot_testing diffbot_control" \
+if "${clean_env[@]}" SKIP_INSTALL=1 DIFFBOT_WS="$ws" DIFFBOT_PACKAGES="${packages[*]}" \
   "$root/tools/setup.sh" >"$ws/setup.log" 2>&1 &&
   "${clean_env[@]}" bash -c "source '$ws/devel/setup.bash' && make -C '$ws/build' -j$(nproc) tests" \
     >"$ws/tests_build.log" 2>&1; then
+  # Only these packages were there: their folders alone in src, none of our others built.
   present="$(find "$ws/src" -mindepth 1 -maxdepth 1 -xtype d -printf '%f\n' | sort | paste -sd ' ' -)"
-  if [ "$present" != "diffbot_control diffbot_msgs diffbot_testing" ] ||
-    [ -e "$ws/devel/share/diffbot_sim" ]; then
-    junit build.xml build failed "$((SECONDS - start))" "the workspace holds more than diffbot_msgs, diffbot_testing and diffbot_control: $present" ""
+  wanted="$(printf '%s\n' "${packages[@]}" | sort | paste -sd ' ' -)"
+  built_others="$(find "$root" -mindepth 1 -maxdepth 1 -name 'diffbot_*' -printf '%f\n' | sort |
+    while read -r p; do
+      [[ " $wanted " == *" $p "* ]] || [ ! -e "$ws/devel/share/$p" ] || echo "$p"
+    done | paste -sd ' ' -)"
+  # And none of their package.xml files names one of our others beyond its tests (a dependency
+  # that no CMakeLists finds does not fail the build, yet the packages would not stand alone).
+  undeclared="$(/usr/bin/python3 "$root/tools/check_package_graph.py" --within "$root" "${packages[@]}" |
+    paste -sd ';' -)"
+  if [ "$present" != "$wanted" ] || [ -n "$built_others" ]; then
+    junit build.xml build failed "$((SECONDS - start))" \
+      "the workspace holds more than $alone: ${present}${built_others:+ (built: $built_others)}" ""
+  elif [ -n "$undeclared" ]; then
+    junit build.xml build failed "$((SECONDS - start))" \
+      "$alone build, but depend on packages outside them: $undeclared" ""
   else
     junit build.xml build passed "$((SECONDS - start))" "" ""
   fi
 else
   cat "$ws/tests_build.log" >>"$ws/setup.log" 2>/dev/null
   junit build.xml build failed "$((SECONDS - start))" \
-    "diffbot_msgs + diffbot_testing + diffbot_control alone do not build (log: $ws/setup.log)" "$ws/setup.log"
+    "$alone alone do not build (log: $ws/setup.log)" "$ws/setup.log"
 fi
 
 for t in "${gtests[@]}"; do
@@ -60,16 +129,20 @@ for t in "${gtests[@]}"; do
   [ -s "$out/$t.xml" ] || junit "$t.xml" "$t" failed 0 "$t wrote no result" "$ws/$t.log"
 done
 
-# The node in that workspace: its rostest (fake clock and odometry, no simulator); its cases are
-# counted as the test node wrote them.
-start=$SECONDS
-node_results="$ws/test_results"
-"${clean_env[@]}" ROS_TEST_RESULTS_DIR="$node_results" bash -c \
-  "source '$ws/devel/setup.bash' && rostest diffbot_control posture_controller_node.test" >"$ws/node.log" 2>&1
-node_xml="$node_results/diffbot_control/rosunit-posture_controller_node.xml"
-if [ -s "$node_xml" ] && grep -q '<testsuite[^>]* tests="[1-9]' "$node_xml"; then
-  cp "$node_xml" "$out/node.xml"
-else
-  junit node.xml posture_controller_node_rostest failed "$((SECONDS - start))" \
-    "posture_controller_node.test in the standalone workspace wrote no results (log: $ws/node.log)" "$ws/node.log"
-fi
+# The rostests in that workspace, one at a time; their cases are counted as the test node wrote
+# them.
+for r in "${rostests[@]}"; do
+  package="${r%%/*}"
+  name="${r#*/}"
+  start=$SECONDS
+  node_results="$ws/test_results"
+  "${clean_env[@]}" ROS_TEST_RESULTS_DIR="$node_results" bash -c \
+    "source '$ws/devel/setup.bash' && rostest $package $name.test" >"$ws/$name.log" 2>&1
+  node_xml="$node_results/$package/rosunit-$name.xml"
+  if [ -s "$node_xml" ] && grep -q '<testsuite[^>]* tests="[1-9]' "$node_xml"; then
+    cp "$node_xml" "$out/$name.xml"
+  else
+    junit "$name.xml" "${name}_rostest" failed "$((SECONDS - start))" \
+      "$name.test in the standalone workspace wrote no results (log: $ws/$name.log)" "$ws/$name.log"
+  fi
+done
