@@ -29,13 +29,13 @@ check_definition() {
     controller)
       what="controller alone"
       packages=(diffbot_msgs diffbot_testing diffbot_control)
-      gtests=(test_planar test_posture_law test_defaults)
+      gtests=(test_planar test_yaml_params test_posture_law test_controller_core test_progress_monitor test_defaults)
       rostests=(diffbot_control/posture_controller_node)
       ;;
     sim)
       what="simulator alone"
       packages=(diffbot_msgs diffbot_description diffbot_testing diffbot_sim)
-      gtests=(test_planar description_urdf_test test_diff_drive_model test_diagnostic_names test_long_run)
+      gtests=(test_planar test_yaml_params description_urdf_test test_diff_drive_model test_diagnostic_names test_long_run)
       rostests=(diffbot_sim/sim_integration diffbot_sim/sim_conflict diffbot_sim/sim_drop_in
         diffbot_sim/sim_drop_in_no_tf)
       ;;
