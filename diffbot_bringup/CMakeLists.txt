@@ -124,6 +124,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(lockstep_stall_test ${catkin_LIBRARIES})
   add_dependencies(lockstep_stall_test ${catkin_EXPORTED_TARGETS})
   add_rostest(test/lockstep_stall_startup.test DEPENDENCIES lockstep_stall_test)
+  # A shared master: the Burger's controller.launch, then the four-point experiment of a faster
+  # robot in the same namespace, gives the fresh master's summary.csv byte for byte.
+  add_rostest_gtest(shared_master_test test/shared_master.test test/test_shared_master.cpp)
+  target_link_libraries(shared_master_test ${catkin_LIBRARIES})
+  add_dependencies(shared_master_test ${catkin_EXPORTED_TARGETS})
 
   # Excitation tests.
   # excite.launch for config/robots/com_ahead.yaml with its own master: driver exit 0, bag closed,

@@ -22,6 +22,8 @@
 #include <system_error>
 #include <vector>
 
+#include <diffbot_testing/tool_run.h>
+
 namespace diffbot_testing
 {
 
@@ -79,13 +81,6 @@ inline int freePort()
   }
   int port = 0;
   return canBind(port) ? port : 0;
-}
-
-/// The whole content of a file ("" when it cannot be read).
-inline std::string readFile(const std::filesystem::path& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 /// Names of the result files (goal_*.csv and summary.csv) of a directory, sorted.
@@ -198,21 +193,23 @@ struct RunResult
 };
 
 /**
- * \brief Runs four_points.launch once in lockstep at full speed with its own master on a free
- *        port, as a child process; blocks until it ends.
+ * \brief Runs four_points.launch once in lockstep at full speed, as a child process; blocks until it ends.
  * \param ns robot namespace
  * \param results_dir where the CSVs go
  * \param log file that takes roslaunch's output
  * \param timeout wall deadline of the whole roslaunch [s]
+ * \param extra_args further `name:=value` arguments of four_points.launch (e.g. config:=...)
+ * \param port the master's port: 0 (the default) starts a master of the run's own on a free port;
+ *        another port runs on the master already there, as a user's second launch does
  */
 inline RunResult runFourPoints(const std::string& ns, const std::string& results_dir, const std::string& log,
-                               double timeout)
+                               double timeout, const std::string& extra_args = "", int port = 0)
 {
   RunResult result;
   result.log = log;
   std::error_code ec;
   std::filesystem::create_directories(results_dir, ec);
-  const int port = freePort();
+  port = port != 0 ? port : freePort();
   if (port == 0 || ec)
   {
     return result;
@@ -221,8 +218,8 @@ inline RunResult runFourPoints(const std::string& ns, const std::string& results
       "env -u ROS_NAMESPACE ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(port) + " timeout -k " +
       std::to_string(kRunKillGrace) + " " + std::to_string(timeout) + " roslaunch --skip-log-check -p " +
       std::to_string(port) + " diffbot_bringup four_points.launch ns:=" + ns + " lockstep:=true " +
-      "realtime_factor:=0 rviz:=false record:=false required:=true results_dir:=" + results_dir + " > " + log +
-      " 2>&1";
+      "realtime_factor:=0 rviz:=false record:=false required:=true results_dir:=" + results_dir + " " + extra_args +
+      " > " + log + " 2>&1";
   const auto begin = std::chrono::steady_clock::now();
   result.status = std::system(command.c_str());
   result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();

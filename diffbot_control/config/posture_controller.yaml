@@ -2,7 +2,9 @@
 # al. 2015, section III), for any robot. Loaded into the robot's namespace by
 # diffbot_control/launch/controller.launch and diffbot_bringup/launch/diffbot.launch, before the
 # robot's own YAML (which gives wheel_radius, wheel_separation, max_wheel_speed and optional
-# max_linear_velocity / max_angular_velocity, and may override any key here).
+# max_linear_velocity / max_angular_velocity, and may override any key here). Every key the
+# controller reads is set here, the optional ones to their "off" value, so that a key an earlier
+# launch left in the namespace (a Burger's velocity limits) does not limit the next robot.
 #
 # The paper gives no gains. K1 and K2 scaled together (K3 fixed) trace the same path faster until
 # the velocity limits; 2 / 6 / 2 reaches the paper's points in 3-6 s and keeps the reversing start
@@ -18,6 +20,8 @@ yaw_tolerance: 0.02          # ... and |goal yaw - yaw| below this [rad]
 # constant at 2.5 m/s^2 from the final speeds of a goal (diffbot.yaml's robot); a real base with a
 # slower velocity loop wants more (turtlebot3_burger.yaml).
 stopping_time: 0.05
+max_linear_velocity: .inf    # |v| limit [m/s]; .inf: none (a robot's YAML sets its own)
+max_angular_velocity: .inf   # |omega| limit [rad/s]; .inf: none
 odom_timeout: 0.5            # a goal with older odometry is aborted, the command zero [s]
 # A goal whose Lyapunov function V = (rho^2 + alpha^2 + K3 delta^2) / 2 has not fallen by 1 % below
 # its lowest value for this long is aborted (a blocked robot, a base that ignores its commands), as

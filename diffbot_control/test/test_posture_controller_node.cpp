@@ -570,6 +570,7 @@ struct RequiredKeys
   std::vector<std::string> names;
   void readDouble(const std::string& key, double& /*value*/) { names.push_back(key); }
   void readDouble(const std::string& /*key*/, double& /*value*/, double /*default_value*/) {}
+  void readLimit(const std::string& /*key*/, double& /*value*/, double /*default_value*/) {}
   void readBool(const std::string& /*key*/, bool& /*value*/, bool /*default_value*/) {}
 };
 

@@ -107,4 +107,31 @@ TEST(YamlParams, ParamReaderAppliesTheNodesRulesToFileKeys)
   EXPECT_EQ(fourth.error(), "parameter 'x' = 0.5 has the wrong type: expected true/false");
 }
 
+TEST(YamlParams, ALimitIsANumberOrInfinity)
+{
+  XmlRpcValue keys;
+  ASSERT_EQ(diffbot_msgs::parseYamlKeys({ "none: .inf\nset: 0.22\nlow: -.inf\nnan: .nan\nword: fast" }, keys), "");
+  diffbot_msgs::ParamReader reader(keys);
+  double none = 0.0;
+  double set = 0.0;
+  double absent = 0.0;
+  EXPECT_TRUE(reader.readLimit("none", none, 1.0));
+  EXPECT_TRUE(reader.readLimit("set", set, 1.0));
+  EXPECT_TRUE(reader.readLimit("absent", absent, 3.0));
+  EXPECT_TRUE(reader.ok()) << reader.error();
+  EXPECT_TRUE(std::isinf(none) && none > 0.0);
+  EXPECT_EQ(set, 0.22);
+  EXPECT_EQ(absent, 3.0);
+  for (const char* key : { "low", "nan", "word" })
+  {
+    diffbot_msgs::ParamReader bad(keys);
+    double value = 0.0;
+    EXPECT_FALSE(bad.readLimit(key, value, 1.0)) << key;
+    EXPECT_NE(bad.error().find(std::string("parameter '") + key + "'"), std::string::npos) << bad.error();
+  }
+  diffbot_msgs::ParamReader finite_only(keys);
+  double value = 0.0;
+  EXPECT_FALSE(finite_only.readDouble("none", value)) << "readDouble keeps refusing infinity";
+}
+
 }  // namespace

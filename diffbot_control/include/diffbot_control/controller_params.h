@@ -83,8 +83,8 @@ void readControllerKeys(Reader& reader, ControllerParams& params)
   reader.readDouble("yaw_tolerance", params.yaw_tolerance);
   reader.readDouble("stopping_time", params.stopping_time);
   reader.readDouble("max_wheel_speed", params.limits.max_wheel_speed);
-  reader.readDouble("max_linear_velocity", params.limits.max_linear_velocity, kNoLimit);
-  reader.readDouble("max_angular_velocity", params.limits.max_angular_velocity, kNoLimit);
+  reader.readLimit("max_linear_velocity", params.limits.max_linear_velocity, kNoLimit);
+  reader.readLimit("max_angular_velocity", params.limits.max_angular_velocity, kNoLimit);
   reader.readDouble("odom_timeout", params.odom_timeout);
   reader.readDouble("patience", params.patience);
   reader.readBool("turn_in_place", params.turn_in_place, false);

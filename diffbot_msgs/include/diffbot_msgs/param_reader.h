@@ -76,6 +76,14 @@ public:
   /// \brief Like readDouble, but a missing key keeps the given default.
   bool readDouble(const std::string& key, double& value, double default_value);
 
+  /**
+   * \brief Reads an optional limit: a number, or +infinity (YAML `.inf`) for none; a missing key
+   *        keeps the given default. A file that sets every limit it knows of, `.inf` included,
+   *        resets what an earlier launch on the same master left in the namespace.
+   * \return false when the key is of another type, NaN or -infinity
+   */
+  bool readLimit(const std::string& key, double& value, double default_value);
+
   /// \brief Reads a boolean; a missing key keeps the given default.
   bool readBool(const std::string& key, bool& value, bool default_value);
 
@@ -104,7 +112,7 @@ public:
   const std::string& error() const { return error_; }
 
 private:
-  bool readNumber(const std::string& key, double& value, const double* default_value);
+  bool readNumber(const std::string& key, double& value, const double* default_value, bool infinity_allowed = false);
   /// The key's value from the server or the struct; false when it has none.
   bool get(const std::string& key, XmlRpc::XmlRpcValue& value) const;
 
@@ -150,7 +158,13 @@ inline bool ParamReader::get(const std::string& key, XmlRpc::XmlRpcValue& value)
   return true;
 }
 
-inline bool ParamReader::readNumber(const std::string& key, double& value, const double* default_value)
+inline bool ParamReader::readLimit(const std::string& key, double& value, double default_value)
+{
+  return readNumber(key, value, &default_value, true);
+}
+
+inline bool ParamReader::readNumber(const std::string& key, double& value, const double* default_value,
+                                    bool infinity_allowed)
 {
   const std::string resolved = resolveName(key);
   XmlRpc::XmlRpcValue raw;
@@ -179,10 +193,11 @@ inline bool ParamReader::readNumber(const std::string& key, double& value, const
     fail("parameter '" + resolved + "' = " + describeParam(raw) + " has the wrong type: expected a number");
     return false;
   }
-  if (!std::isfinite(number))
+  if (!std::isfinite(number) && !(infinity_allowed && number > 0.0))
   {
     std::ostringstream msg;
-    msg << "parameter '" << resolved << "' = " << number << " is not finite";
+    msg << "parameter '" << resolved << "' = " << number
+        << (infinity_allowed ? " is neither a finite number nor .inf (no limit)" : " is not finite");
     fail(msg.str());
     return false;
   }
