@@ -69,16 +69,17 @@ Eigen::VectorXd unitVector(int size, int i)
   return e;
 }
 
-/// \brief Empty, or why the options do not go with the run.
+/// \brief Empty, or why the options do not go together or with the run.
 std::string checkOptions(const RunData& data, const Options& options)
 {
+  const std::string error = checkScaleOptions(options);
+  if (!error.empty())
+  {
+    return error;
+  }
   if (options.use_effort && !data.has_effort)
   {
     return "--effort: the run has no wheel effort (joint_states effort is empty)";
-  }
-  if ((options.total_mass > 0.0) != (options.wheel_inertia > 0.0))
-  {
-    return "--mass and --wheel-inertia go together (M = m + 2 J_w / r^2 needs both)";
   }
   return {};
 }
@@ -379,6 +380,19 @@ std::string splitMaxTractionForce(const Result& result, const ModelParams& confi
 }
 
 }  // namespace
+
+std::string checkScaleOptions(const Options& options)
+{
+  if (options.use_effort && options.total_mass > 0.0)
+  {
+    return "--effort and --mass fix the same scale: give one";
+  }
+  if ((options.total_mass > 0.0) != (options.wheel_inertia > 0.0))
+  {
+    return "--mass and --wheel-inertia go together (M = m + 2 J_w / r^2 needs both)";
+  }
+  return {};
+}
 
 Result identify(const RunData& data, double r, double track, const Options& options)
 {

@@ -176,6 +176,12 @@ constexpr double kMaxRelativeError = 0.1;
 constexpr double kGeometryTolerance = 0.05;
 
 /**
+ * \brief Empty, or why the scale options do not go together (--effort with --mass; --mass
+ *        without --wheel-inertia or the other way round), as identify's command line names them.
+ */
+std::string checkScaleOptions(const Options& options);
+
+/**
  * \brief Fits the groups (and, with effort or mass, the absolute values) to a run.
  * \param data the run
  * \param wheel_radius r [m], taken as known

@@ -154,6 +154,41 @@ TEST(IdentifyBag, WithoutOdomFailsWithOneLine)
   EXPECT_NE(tool.err.find("no /odom"), std::string::npos) << tool.err;
 }
 
+TEST(IdentifyBag, ExitStatusTwoForABadCommandLineOneForBadData)
+{
+  TempDir dir;
+  diffbot_testing::RunSpec spec;
+  spec.duration = 3.0;
+  const std::string bag = dir.path + "/run.bag";
+  writeBag(bag, diffbot_testing::simulateRun(diffbot_testing::comAheadRobot(), spec), true);
+  const std::string config = dir.path + "/robot.yaml";
+  writeConfig(config, diffbot_testing::comAheadRobot());
+  const std::string run = " '" + bag + "' --config '" + config + "'";
+  struct Case
+  {
+    std::string command;   ///< the tool and its arguments
+    int status;            ///< the exit status it must end with
+    std::string names;     ///< what its first line of stderr must name
+  };
+  const std::vector<Case> cases = {
+    { IDENTIFY_EXE + run + " --effort --mass 2 --wheel-inertia 1e-4", 2, "--effort and --mass" },
+    { IDENTIFY_EXE + run + " --mass 2", 2, "--mass and --wheel-inertia go together" },
+    { IDENTIFY_EXE + run + " --output /proc/fitted.yaml", 2, "--output '/proc/fitted.yaml'" },
+    { IDENTIFY_EXE + run + " --no-such-option", 2, "--no-such-option" },
+    { VALIDATE_EXE + run + " --png /proc/x.png", 2, "--png '/proc/x.png'" },
+    { VALIDATE_EXE + run + " --csv /proc/x.csv", 2, "--csv '/proc/x.csv'" },
+    { std::string(IDENTIFY_EXE) + " '" + dir.path + "/none.bag' --config '" + config + "'", 1, "none.bag" },
+    { std::string(VALIDATE_EXE) + " '" + bag + "' --config '" + dir.path + "/none.yaml'", 1, "none.yaml" },
+  };
+  for (const Case& c : cases)
+  {
+    const ToolRun tool = runTool(c.command, dir.path);
+    EXPECT_EQ(tool.status, c.status) << c.command << "\n" << tool.err;
+    const std::string first_line = tool.err.substr(0, tool.err.find('\n'));
+    EXPECT_NE(first_line.find(c.names), std::string::npos) << c.command << "\n" << tool.err;
+  }
+}
+
 TEST(IdentifyBag, FittedRobotFileReproducesThePath)
 {
   TempDir dir;

@@ -3,7 +3,9 @@
 // Command-line parsing shared by identify and validate: the bag, --config and the topic options,
 // each tool's own options, the usage error, and the robot file and bag both tools start from.
 
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <optional>
@@ -118,6 +120,27 @@ inline int fail(const std::string& tool, int code, const std::string& message)
 {
   std::cerr << tool << ": " << message << std::endl;
   return code;
+}
+
+/**
+ * \brief Empty, or why an output file of the command line cannot be written (checked before any
+ *        work, so that a bad path is a bad command line and not a late failure).
+ * \param option the option that names it, for the message (e.g. "--png")
+ * \param path the file; empty: not asked for
+ */
+inline std::string checkWritable(const std::string& option, const std::string& path)
+{
+  if (path.empty())
+  {
+    return {};
+  }
+  const bool existed = static_cast<bool>(std::ifstream(path));
+  const bool writable = static_cast<bool>(std::ofstream(path, std::ios::app));
+  if (writable && !existed)
+  {
+    std::remove(path.c_str());
+  }
+  return writable ? std::string() : option + " '" + path + "': cannot be written";
 }
 
 /// \brief One option of a tool besides the common ones.

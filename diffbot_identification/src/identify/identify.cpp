@@ -93,7 +93,8 @@ int main(int argc, char** argv)
     { "--output", true, [&](const std::string& value, std::string&) { output = value; } },
   };
   const auto check = [&]() -> std::string {
-    return options.use_effort && options.total_mass > 0.0 ? "--effort and --mass fix the same scale: give one" : "";
+    const std::string error = checkScaleOptions(options);
+    return error.empty() ? checkWritable("--output", output) : error;
   };
   ToolInput input;
   if (const std::optional<int> status = startTool(kTool, kUsage, argc, argv, tool_options, check, input))

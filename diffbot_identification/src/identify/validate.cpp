@@ -5,8 +5,11 @@
 // odometry (issue 12; docs/IDENTIFY.md). The PNG is drawn by scripts/plot_validation.py from the CSV.
 
 #include <ros/package.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -50,6 +53,40 @@ bool writeCsv(const std::string& path, const RunData& data, const Validation& v)
   return static_cast<bool>(out);
 }
 
+/// A file of its own under the temporary directory, removed by the destructor.
+class ScratchFile
+{
+public:
+  /// \param prefix the start of its name; empty: no file
+  explicit ScratchFile(const std::string& prefix)
+  {
+    if (prefix.empty())
+    {
+      return;
+    }
+    std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "_XXXXXX.csv")).string();
+    const int fd = ::mkstemps(pattern.data(), 4);
+    if (fd >= 0)
+    {
+      ::close(fd);
+      path_ = pattern;
+    }
+  }
+  ~ScratchFile()
+  {
+    if (!path_.empty())
+    {
+      std::remove(path_.c_str());
+    }
+  }
+  ScratchFile(const ScratchFile&) = delete;
+  ScratchFile& operator=(const ScratchFile&) = delete;
+  const std::string& path() const { return path_; }
+
+private:
+  std::string path_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -66,7 +103,11 @@ int main(int argc, char** argv)
       } },
   };
   ToolInput input;
-  if (const std::optional<int> status = startTool(kTool, kUsage, argc, argv, tool_options, {}, input))
+  const auto check = [&]() -> std::string {
+    const std::string error = checkWritable("--csv", csv);
+    return error.empty() ? checkWritable("--png", png) : error;
+  };
+  if (const std::optional<int> status = startTool(kTool, kUsage, argc, argv, tool_options, check, input))
   {
     return *status;
   }
@@ -85,17 +126,20 @@ int main(int argc, char** argv)
               v.max_position_error, v.path_length > 0.0 ? 100.0 * v.max_position_error / v.path_length : 0.0,
               v.final_position_error, v.final_yaw_error);
 
-  if (!png.empty() && csv.empty())
-  {
-    csv = png + ".csv";
-  }
   if (!csv.empty())
   {
     if (!writeCsv(csv, run.data, v))
     {
-      return fail(kTool, kExitBadInput, "cannot write '" + csv + "'");
+      return fail(kTool, kExitBadInput, "--csv '" + csv + "': cannot be written");
     }
     std::printf("wrote %s\n", csv.c_str());
+  }
+  // Without --csv, the plot's data goes through a file of its own, removed after the plot.
+  const ScratchFile scratch(png.empty() || !csv.empty() ? "" : "diffbot_validate");
+  const std::string plot_data = csv.empty() ? scratch.path() : csv;
+  if (!png.empty() && csv.empty() && (plot_data.empty() || !writeCsv(plot_data, run.data, v)))
+  {
+    return fail(kTool, kExitBadInput, "cannot write the plot's data to a temporary file");
   }
   if (!png.empty())
   {
@@ -104,7 +148,7 @@ int main(int argc, char** argv)
     {
       return fail(kTool, kExitBadInput, std::string("cannot find ") + kPlotScript + " (source the workspace)");
     }
-    const int status = diffbot_msgs::runPythonScript(script, { csv, png });
+    const int status = diffbot_msgs::runPythonScript(script, { plot_data, png });
     if (status != 0)
     {
       return fail(kTool, kExitBadInput, "the plot script failed (status " + std::to_string(status) + ")");
