@@ -43,7 +43,7 @@ target_link_libraries(path_publisher ${catkin_LIBRARIES})
 install(TARGETS path_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # Goals for a fleet; rviz recording of a bag on a virtual display
 catkin_install_python(PROGRAMS scripts/fleet_goals.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(PROGRAMS scripts/record_rviz.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/excite scripts/record_rviz.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
@@ -190,6 +190,13 @@ if(CATKIN_ENABLE_TESTING)
     set(controller_yaml "${diffbot_control_SOURCE_PREFIX}/config/posture_controller.yaml")
   else()
     set(controller_yaml "${diffbot_control_PREFIX}/share/diffbot_control/config/posture_controller.yaml")
+  endif()
+  # The recording command (scripts/excite) from a temporary folder: ./run.bag, and exit 2 with one
+  # line for a bag in a missing folder or a missing robot file. It starts its own master.
+  catkin_add_gtest(test_excite_command test/test_excite_command.cpp)
+  if(TARGET test_excite_command)
+    target_link_libraries(test_excite_command GTest::gtest_main)
+    target_compile_definitions(test_excite_command PRIVATE DIFFBOT_CONFIG_DIR="${diffbot_description_CONFIG_DIR}")
   endif()
   catkin_add_gtest(test_sim_defaults test/test_sim_defaults.cpp)
   if(TARGET test_sim_defaults)

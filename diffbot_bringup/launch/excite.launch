@@ -27,6 +27,8 @@
   <node pkg="diffbot_identification" type="excite_driver" name="excite_driver" output="screen" required="true">
     <param name="config" value="$(arg config)"/>
     <param name="bag" value="$(arg bag)"/>
+    <!-- relative config and bag paths are the caller's folder's, not $ROS_HOME's -->
+    <param name="working_directory" value="$(optenv PWD)"/>
     <param name="lockstep" value="$(arg sim)"/>
     <param name="output" value="$(arg output)"/>
     <param name="box" value="$(arg box)" type="double"/>

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -46,9 +47,20 @@ ExciteDriver::ExciteDriver(const ros::NodeHandle& nh, const ros::NodeHandle& pri
   double subscribers = wait_for_subscribers_;
   reader.readDouble("wait_for_subscribers", subscribers, subscribers);
   reader.readDouble("drain_time", drain_time_, drain_time_);
+  // A relative config or bag is the caller's: roslaunch runs its nodes in $ROS_HOME, not in the
+  // folder the user launched from (excite.launch passes that folder, $PWD, as working_directory).
+  std::string working_directory;
+  reader.readString("working_directory", working_directory, "");
   if (!reader.ok())
   {
     throw std::invalid_argument(reader.error());
+  }
+  for (std::string* path : { &config, &bag_path_ })
+  {
+    if (!path->empty() && !working_directory.empty() && std::filesystem::path(*path).is_relative())
+    {
+      *path = (std::filesystem::path(working_directory) / *path).lexically_normal().string();
+    }
   }
   auto refuse = [&](const std::string& key, const std::string& why) {
     throw std::invalid_argument("parameter '" + reader.resolveName(key) + "' " + why);
