@@ -39,6 +39,8 @@ NUMBER_COLUMNS = ["start_x", "start_y", "start_yaw", "goal_x", "goal_y", "goal_y
 FLAG_COLUMNS = ["reached", "limited", "started_in_reverse"]
 PANEL_COLUMNS = 4          # panels per row of a map
 PANEL_SIZE = 3.2           # inches per panel
+# A map whose reached starts all have one value spans this fraction of it (at least this much) [-].
+ONE_VALUE_SPAN = 0.05
 NOT_REACHED_COLOUR = "0.75"
 DISCRETE_COLOURS = ["#3b6fb6", "#c0392b"]  # the two values of a yes/no map
 ANGLE_DECIMALS = 6         # headings equal to this many decimals are one panel [rad]
@@ -128,6 +130,19 @@ def heading_arrow(ax, yaw):
                 arrowprops=dict(arrowstyle="-|>", color="black", lw=1.5))
 
 
+def colour_range(finite, discrete):
+    """The colour bar's range, and a note when it has no spread to show: (vmin, vmax, note)."""
+    if discrete:
+        return 0.0, 1.0, ""
+    if finite.size == 0:
+        return 0.0, 1.0, "no start reached"
+    low, high = float(finite.min()), float(finite.max())
+    if low == high:
+        half = max(abs(low) * ONE_VALUE_SPAN, ONE_VALUE_SPAN)
+        return low - half, high + half, f"every reached start {low:g}"
+    return low, high, ""
+
+
 def grid_map(rows, name, title, value, path, marks, cmap="viridis", discrete=None):
     """One panel per start heading; cells coloured by value(row) (None: not reached, grey)."""
     goal = (rows[0]["goal_x"], rows[0]["goal_y"], rows[0]["goal_yaw"])
@@ -141,10 +156,12 @@ def grid_map(rows, name, title, value, path, marks, cmap="viridis", discrete=Non
         v = value(r)
         grids[round(r["start_yaw"], ANGLE_DECIMALS)][iy[r["start_y"]], ix[r["start_x"]]] = np.nan if v is None else v
     finite = np.concatenate([g[np.isfinite(g)] for g in grids.values()])
-    vmin, vmax = (0.0, 1.0) if discrete else ((finite.min(), finite.max()) if finite.size else (0.0, 1.0))
+    vmin, vmax, note = colour_range(finite, discrete)
     ncols = min(PANEL_COLUMNS, len(headings))
     nrows = math.ceil(len(headings) / ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(PANEL_SIZE * ncols + 1.2, PANEL_SIZE * nrows + 0.6),
+    # One column: the title takes two lines, and the figure room for them.
+    title_room = 0.6 if ncols > 1 else 1.0
+    fig, axes = plt.subplots(nrows, ncols, figsize=(PANEL_SIZE * ncols + 1.2, PANEL_SIZE * nrows + title_room),
                              squeeze=False, sharex=True, sharey=True)
     colour_map = ListedColormap(DISCRETE_COLOURS) if discrete else plt.get_cmap(cmap).copy()
     colour_map.set_bad(NOT_REACHED_COLOUR)
@@ -172,13 +189,16 @@ def grid_map(rows, name, title, value, path, marks, cmap="viridis", discrete=Non
     if discrete:
         bar.set_ticks([0.25, 0.75])
         bar.set_ticklabels(discrete)
+    elif note:
+        bar.set_label(f"{title}: {note}")
+        bar.set_ticks([] if finite.size == 0 else [float(finite[0])])
     else:
         bar.set_label(title)
-    fig.suptitle(f"{title} — gain set {name} (K1 {rows[0]['K1']}, K2 {rows[0]['K2']}, K3 {rows[0]['K3']}); "
-                 f"goal: red arrow; grey: not reached", fontsize=10)
+    fig.suptitle(f"{title} — gain set {name} (K1 {rows[0]['K1']}, K2 {rows[0]['K2']}, K3 {rows[0]['K3']})"
+                 + ("; " if ncols > 1 else "\n") + "goal: red arrow; grey: not reached", fontsize=10)
     fig.savefig(path, dpi=90)
     plt.close(fig)
-    print(f"plot_sweep: wrote {path}", file=sys.stderr)
+    print(f"plot_sweep: wrote {path}" + (f" ({title}: {note})" if note else ""), file=sys.stderr)
 
 
 def paths_figure(rows, paths, name, path):

@@ -392,6 +392,28 @@ TEST(SweepTool, writesOneRowPerRunAndTheMaps)
   EXPECT_FALSE(std::filesystem::exists(output + "/paths.csv"));
 }
 
+TEST(SweepTool, mapsWithoutSpreadSaySo)
+{
+  TempDir dir("sweep_tool");
+  ASSERT_FALSE(dir.path().empty());
+  // No start reached (0.1 s is too short for any), and four starts a nanometre apart: one time to
+  // reach (it is counted in control periods).
+  const std::string none = dir.path() + "/none.yaml";
+  std::ofstream(none) << withLine("time_limit", "time_limit: 0.1");
+  const ToolRun unreached = runTool(sweepCommand("--grid '" + none + "' --output '" + dir.path() + "/none'"), dir.path());
+  ASSERT_EQ(unreached.exit_code, 0) << unreached.err;
+  EXPECT_NE(unreached.err.find("fast_time_to_reach.png (time to reach [s]: no start reached)"), std::string::npos)
+      << unreached.err;
+  const std::string one = dir.path() + "/one.yaml";
+  std::ofstream(one) << "goal: {x: 1.0, y: -2.0, yaw: 0.5}\nx: [0.1, 0.100000001]\ny: [0.1, 0.100000001]\nyaw: [0.0]\n"
+                         "time_limit: 20.0\n"
+                         "gains: [{name: fast, K1: 3.0, K2: 8.0, K3: 2.0}]\n";
+  const ToolRun single = runTool(sweepCommand("--grid '" + one + "' --output '" + dir.path() + "/one'"), dir.path());
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  EXPECT_NE(single.err.find("fast_time_to_reach.png (time to reach [s]: every reached start "), std::string::npos)
+      << single.err;
+}
+
 TEST(SweepTool, aBareGridNameIsTheShippedGridOfThatName)
 {
   TempDir dir("sweep_bare_name");
