@@ -91,6 +91,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(cmd_vel_output_test test/cmd_vel_output.test test/test_cmd_vel_output.cpp)
   target_link_libraries(cmd_vel_output_test ${catkin_LIBRARIES})
   add_dependencies(cmd_vel_output_test ${catkin_EXPORTED_TARGETS})
+  # The same with the simulated TurtleBot3 Burger (diffbot_description/config/robots/turtlebot3_burger.yaml).
+  add_rostest(test/cmd_vel_burger.test DEPENDENCIES cmd_vel_output_test)
 
   # Scenario tests.
   # Bound to the nodes: four_points.launch in lockstep and the batch engine on the same starts
@@ -201,9 +203,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sim_defaults test/test_sim_defaults.cpp)
   if(TARGET test_sim_defaults)
     target_include_directories(test_sim_defaults PRIVATE ${diffbot_sim_INCLUDE_DIRS})
-    target_link_libraries(test_sim_defaults ${diffbot_sim_LIBRARIES} ${YAML_CPP_LIBRARIES} GTest::gtest_main)
+    target_link_libraries(test_sim_defaults ${diffbot_sim_LIBRARIES} ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES}
+      GTest::gtest_main)
+    get_filename_component(controller_config_dir "${controller_yaml}" DIRECTORY)
     target_compile_definitions(test_sim_defaults PRIVATE DIFFBOT_YAML_PATH="${diffbot_description_CONFIG_DIR}/diffbot.yaml"
-      DIFFBOT_CONTROLLER_YAML_PATH="${controller_yaml}")
+      DIFFBOT_CONTROLLER_YAML_PATH="${controller_yaml}"
+      DIFFBOT_BURGER_YAML_PATH="${diffbot_description_CONFIG_DIR}/robots/turtlebot3_burger.yaml"
+      DIFFBOT_CONTROLLER_BURGER_YAML_PATH="${controller_config_dir}/turtlebot3_burger.yaml")
   endif()
   # path_publisher bookkeeping (offline gtest)
   catkin_add_gtest(path_publisher_test src/path_publisher.cpp test/test_path_publisher.cpp)

@@ -25,6 +25,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -56,6 +57,8 @@ using GoalState = actionlib::SimpleClientGoalState;
 
 constexpr double kWallTimeout = 30.0;     ///< deadline of each condition [s, wall]
 constexpr double kReachDeadline = 20.0;   ///< a paper point is reached within this [s, sim]
+/// A commanded velocity may exceed its limit by this fraction (floating-point rounding) [-].
+constexpr double kLimitSlack = 1e-9;
 constexpr double kStoppedSpeed = 1e-4;    ///< robot treated as at rest [m/s], [rad/s]
 constexpr double kStartTolerance = 1e-6;  ///< the reset puts the robot at the origin within this [m, rad]
 constexpr double kClearSpeed = 0.01;      ///< |v| above this is the robot's first clear motion [m/s]
@@ -106,6 +109,8 @@ protected:
     {
       ++controller_commands_;
       last_command_ = *event.getConstMessage();
+      largest_v_ = std::max(largest_v_, std::abs(last_command_.linear.x));
+      largest_omega_ = std::max(largest_omega_, std::abs(last_command_.angular.z));
     }
     else
     {
@@ -181,6 +186,8 @@ protected:
   const std::string controller_name_ = nh_.getNamespace() + "/posture_controller";
   size_t controller_commands_ = 0;
   geometry_msgs::Twist last_command_;
+  double largest_v_ = 0.0;      ///< largest |v| the controller commanded [m/s]
+  double largest_omega_ = 0.0;  ///< largest |omega| the controller commanded [rad/s]
   std::set<std::string> other_commanders_;
   bool watch_first_v_ = false;
   double first_v_ = 0.0;  // [m/s]
@@ -218,6 +225,14 @@ TEST_F(CmdVelOutput, FourPaperPointsThroughCmdVel)
         << p.name << ": the controller's last cmd_vel is not zero";
   }
   EXPECT_TRUE(other_commanders_.empty()) << "cmd_vel from another node: " << *other_commanders_.begin();
+  // Within the robot's limits (a Burger's 0.22 m/s and 2.84 rad/s; .inf for the default robot).
+  double max_v = 0.0;
+  double max_omega = 0.0;
+  ASSERT_TRUE(nh_.getParam("max_linear_velocity", max_v) && nh_.getParam("max_angular_velocity", max_omega));
+  EXPECT_LE(largest_v_, max_v * (1.0 + kLimitSlack)) << "|v| above max_linear_velocity";
+  EXPECT_LE(largest_omega_, max_omega * (1.0 + kLimitSlack)) << "|omega| above max_angular_velocity";
+  std::printf("largest commanded |v| %.4f m/s (limit %g), |omega| %.4f rad/s (limit %g)\n", largest_v_, max_v,
+              largest_omega_, max_omega);
   // Nothing on wheel_cmd, which nobody even advertises.
   EXPECT_EQ(wheel_cmd_.count(), 0u) << "wheel_cmd published with output cmd_vel";
   EXPECT_EQ(wheel_cmd_.publishers(), 0u);
