@@ -19,6 +19,7 @@ find_package(catkin REQUIRED COMPONENTS
   sensor_msgs
   tf2
   tf2_geometry_msgs
+  visualization_msgs
 )
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
@@ -43,6 +44,7 @@ catkin_package(
     sensor_msgs
     tf2
     tf2_geometry_msgs
+    visualization_msgs
 )
 
 include_directories(include src ${catkin_INCLUDE_DIRS})

@@ -20,6 +20,7 @@
   <depend>sensor_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_geometry_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>yaml-cpp</depend>
   <exec_depend>diffbot_description</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -72,6 +72,6 @@
     </node>
 
     <node if="$(arg record)" pkg="rosbag" type="record" name="record"
-          args="-O $(arg results_dir)/diffbot.bag /clock odom joint_states wheel_cmd cmd_vel controller_state goal path tf tf_static go_to_pose/goal go_to_pose/result go_to_pose/feedback"/>
+          args="-O $(arg results_dir)/diffbot.bag /clock odom joint_states wheel_cmd cmd_vel controller_state goal current_goal scenario_caption path tf tf_static go_to_pose/goal go_to_pose/result go_to_pose/feedback"/>
   </group>
 </launch>

@@ -3,11 +3,15 @@
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <visualization_msgs/Marker.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <limits>
+#include <mutex>
+#include <sstream>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -107,6 +111,8 @@ protected:
       return;
     }
     scenario_error_ = diffbot_experiments::loadScenarioFile(scenario_path_, scenario_);
+    // The runner's caption for rviz, from the start (the first goals pass in a fraction of a second).
+    caption_sub_ = nh.subscribe("scenario_caption", kCaptionQueue, &FourPoints::captionCallback);
     const std::string summary = results_dir_ + "/summary.csv";
     summary_written_ = diffbot_testing::waitFor([&] { return std::filesystem::exists(summary); }, kScenarioTimeout);
     summary_ = diffbot_testing::readCsv(summary);
@@ -150,6 +156,16 @@ protected:
     return value;
   }
 
+  static void captionCallback(const visualization_msgs::Marker::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(caption_mutex_);
+    captions_.push_back(*msg);
+  }
+
+  static constexpr uint32_t kCaptionQueue = 10000;  ///< [messages]
+  static inline ros::Subscriber caption_sub_;
+  static inline std::mutex caption_mutex_;
+  static inline std::vector<visualization_msgs::Marker> captions_;
   static inline bool ready_ = false;
   static inline bool summary_written_ = false;
   static inline std::string results_dir_;
@@ -290,6 +306,30 @@ TEST_F(FourPoints, reversesFirstForTheGoalsBehind)
       EXPECT_GT((*first_drive)[V], 0.0) << "at t = " << (*first_drive)[T] << " s";
     }
   }
+}
+
+TEST_F(FourPoints, captionsNameTheGoalBesideItAndTheSimulatedTime)
+{
+  requireSummary();
+  std::lock_guard<std::mutex> lock(caption_mutex_);
+  ASSERT_FALSE(captions_.empty()) << "no scenario_caption";
+  bool last_goal_seen = false;
+  for (const visualization_msgs::Marker& caption : captions_)
+  {
+    EXPECT_EQ(caption.header.frame_id, "odom");
+    EXPECT_EQ(caption.type, visualization_msgs::Marker::TEXT_VIEW_FACING);
+    const auto goal = std::find_if(scenario_.goals.begin(), scenario_.goals.end(), [&](const auto& g) {
+      return caption.text.find(": goal " + g.name + ", t = ") != std::string::npos;
+    });
+    ASSERT_NE(goal, scenario_.goals.end()) << "a caption of no goal: " << caption.text;
+    EXPECT_DOUBLE_EQ(caption.pose.position.x, goal->pose.x) << caption.text;
+    EXPECT_GT(caption.pose.position.y, goal->pose.y) << caption.text << ": beside the goal";
+    std::ostringstream time;
+    time << std::fixed << std::setprecision(2) << caption.header.stamp.toSec() << " s (sim)";
+    EXPECT_NE(caption.text.find(time.str()), std::string::npos) << caption.text << ": its stamp is " << time.str();
+    last_goal_seen = last_goal_seen || goal->name == scenario_.goals.back().name;
+  }
+  EXPECT_TRUE(last_goal_seen) << "no caption of goal " << scenario_.goals.back().name;
 }
 
 }  // namespace

@@ -180,6 +180,7 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   }
   state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize);
   action_goal_pub_ = nh_.advertise<diffbot_msgs::GoToPoseActionGoal>("go_to_pose/goal", kQueueSize);
+  current_goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
 
   // dynamic_reconfigure starts from the YAML values, not from the .cfg defaults.
   PostureControllerConfig config;
@@ -432,6 +433,14 @@ void PostureController::activate(ActionGoal goal, const Pose2D& pose_in_odom)
   goal.accept();
   ROS_INFO("%s accepted: %s in '%s'", goal.source().c_str(), describePose(pose_in_odom).c_str(), odom_frame_.c_str());
   active_ = ActiveGoal{ id, std::move(goal) };
+  // What rviz draws as the goal, whichever way it came (move_base's ~current_goal).
+  geometry_msgs::PoseStamped current;
+  current.header.stamp = fromNs(now_ns);
+  current.header.frame_id = odom_frame_;
+  current.pose.position.x = pose_in_odom.x;
+  current.pose.position.y = pose_in_odom.y;
+  current.pose.orientation = yawToMsg(pose_in_odom.yaw);
+  current_goal_pub_.publish(current);
 }
 
 void PostureController::reconfigureCallback(PostureControllerConfig& config, uint32_t /*level*/)

@@ -165,6 +165,7 @@ private:
   ros::Publisher command_pub_;      ///< wheel_cmd or cmd_vel (~output)
   ros::Publisher state_pub_;
   ros::Publisher action_goal_pub_;  ///< go_to_pose/goal: the topic goals, forwarded
+  ros::Publisher current_goal_pub_; ///< current_goal (latched): the goal accepted last, in odom, as move_base's
   ros::Subscriber odom_sub_;
   ros::Subscriber goal_sub_;
   ros::Subscriber simple_goal_sub_;  ///< move_base_simple/goal (rviz's 2D Nav Goal)

@@ -160,6 +160,7 @@ public:
   ros::NodeHandle nh;
   FakeWorld world{ nh, worldOptions() };
   diffbot_testing::Latest<ControllerState> state{ nh, "controller_state" };
+  diffbot_testing::Latest<geometry_msgs::PoseStamped> current_goal{ nh, "current_goal" };
   diffbot_testing::LogWatch log{ nh, kNodeName };
   ros::Publisher goal_pub = nh.advertise<geometry_msgs::PoseStamped>("goal", 10);
   ros::ServiceClient reconfigure_client =
@@ -417,6 +418,13 @@ TEST_F(PostureControllerNode, GoalsInAnotherFrameAreBroughtIntoOdom)
   w.world.place(Pose2D{});
   ASSERT_TRUE(reachByTopic(makeGoal(0.1, 0.0, 0.0, "target"), 0.1, 0.05));
   EXPECT_NEAR(yawOf(w.latest().goal.pose.orientation), M_PI / 2.0, 1e-6);
+  // current_goal, what rviz draws: the goal as accepted, in odom.
+  const geometry_msgs::PoseStamped::ConstPtr drawn = w.current_goal.get();
+  ASSERT_TRUE(drawn != nullptr) << "no current_goal";
+  EXPECT_EQ(drawn->header.frame_id, "odom");
+  EXPECT_NEAR(drawn->pose.position.x, 0.1, 1e-9);
+  EXPECT_NEAR(drawn->pose.position.y, 0.05, 1e-9);
+  EXPECT_NEAR(yawOf(drawn->pose.orientation), M_PI / 2.0, 1e-6);
   const Pose2D in_target = w.world.pose();
   EXPECT_LT(std::hypot(in_target.x - 0.1, in_target.y - 0.05), kXyTolerance);
   EXPECT_LT(std::abs(wrapAngle(M_PI / 2.0 - in_target.yaw)), kYawTolerance);
@@ -425,6 +433,8 @@ TEST_F(PostureControllerNode, GoalsInAnotherFrameAreBroughtIntoOdom)
   main_client_->sendGoal(makeActionGoal(makeGoal(0.0, 0.1, -M_PI / 2.0, "/target")));
   ASSERT_TRUE(w.runUntil([&] { return main_client_->getState().isDone(); }, kReachDeadline));
   EXPECT_EQ(main_client_->getState(), actionlib::SimpleClientGoalState::SUCCEEDED);
+  ASSERT_TRUE(w.current_goal.get() != nullptr);
+  EXPECT_NEAR(w.current_goal.get()->pose.position.y, -0.05, 1e-9) << "current_goal is the action's goal too";
   const Pose2D by_action = w.world.pose();
   EXPECT_LT(std::hypot(by_action.x - 0.0, by_action.y + 0.05), kXyTolerance);
   EXPECT_LT(std::abs(wrapAngle(by_action.yaw)), kYawTolerance);

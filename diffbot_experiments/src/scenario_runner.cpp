@@ -1,5 +1,6 @@
 #include "scenario_runner.h"
 
+
 #include <diffbot_msgs/SetPose.h>
 #include <diffbot_sim/diagnostic_names.h>
 #include <diffbot_msgs/param_reader.h>
@@ -7,8 +8,11 @@
 #include <tf2/LinearMath/Quaternion.h>
 #include <tf2/utils.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <visualization_msgs/Marker.h>
 
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 #include <optional>
 #include <system_error>
 
@@ -26,6 +30,11 @@ constexpr double kPollPeriod = 0.001;
 /// ms) a runner starved of CPU on a busy machine can fall seconds behind, and a queue of 1000 once
 /// lost the last half second of wheel commands of a goal.
 constexpr uint32_t kQueueSize = 50000;
+/// The caption is renewed this often [s, sim time].
+constexpr double kCaptionPeriod = 0.1;
+/// The caption stands this far beside the goal (+y of odom) [m], with letters this high [m].
+constexpr double kCaptionOffset = 0.03;
+constexpr double kCaptionHeight = 0.015;
 /// Subscriber queue of /diagnostics (only the latest state matters) [messages].
 constexpr uint32_t kDiagnosticsQueue = 10;
 
@@ -244,8 +253,36 @@ GoalSummary ScenarioRunner::runGoal(const ScenarioGoal& goal)
                              result ? result->message : "" };
     }
     execute(sequencer, goal, sequencer.tick(clock(), outcome));
+    publishCaption(goal);
   }
   return sequencer.summary();
+}
+
+void ScenarioRunner::publishCaption(const ScenarioGoal& goal)
+{
+  const ros::Time now = ros::Time::now();
+  const int64_t now_ns = stampNs(now);
+  if (caption_ns_ >= 0 && now_ns >= caption_ns_ && durationToSec(now_ns - caption_ns_) < kCaptionPeriod)
+  {
+    return;
+  }
+  caption_ns_ = now_ns;
+  visualization_msgs::Marker caption;
+  caption.header.stamp = now;
+  caption.header.frame_id = "odom";
+  caption.ns = "scenario_caption";
+  caption.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  caption.action = visualization_msgs::Marker::ADD;
+  caption.pose.position.x = goal.pose.x;
+  caption.pose.position.y = goal.pose.y + kCaptionOffset;
+  caption.pose.orientation.w = 1.0;
+  caption.scale.z = kCaptionHeight;
+  caption.color.r = caption.color.g = caption.color.b = caption.color.a = 1.0f;
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(2) << scenario_.name << ": goal " << goal.name << ", t = " << now.toSec()
+       << " s (sim)";
+  caption.text = text.str();
+  caption_pub_.publish(caption);
 }
 
 void ScenarioRunner::execute(GoalSequencer& sequencer, const ScenarioGoal& goal,
@@ -317,6 +354,7 @@ int ScenarioRunner::run()
     diagnostics_sub_ = nh_.subscribe("/diagnostics", kDiagnosticsQueue, &ScenarioRunner::diagnosticsCallback, this);
   }
   set_pose_client_ = nh_.serviceClient<diffbot_msgs::SetPose>("set_pose");
+  caption_pub_ = nh_.advertise<visualization_msgs::Marker>("scenario_caption", kDiagnosticsQueue, true);
   action_ = std::make_unique<actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>>(nh_, "go_to_pose", false);
   ROS_INFO_STREAM("scenario_runner: scenario " << scenario_.name << " (" << scenario_path_ << "), "
                                                << scenario_.goals.size() << " goals, results in " << results_dir_);

@@ -78,6 +78,8 @@ private:
   SequencerClock clock() const;
   /// Does the actions of the goal sequencing in order (a set_pose call reports back at once).
   void execute(GoalSequencer& sequencer, const ScenarioGoal& goal, const std::vector<SequencerAction>& actions);
+  /// Publishes the caption of `goal` (a text marker beside it) when kCaptionPeriod of simulated time has passed.
+  void publishCaption(const ScenarioGoal& goal);
 
   /// Processes callbacks until the condition holds, ROS shuts down or the wall deadline [s] passes.
   bool spinUntil(const std::function<bool()>& condition, double wall_timeout);
@@ -108,6 +110,8 @@ private:
   ros::Subscriber state_sub_;
   ros::Subscriber joint_sub_;
   ros::Subscriber diagnostics_sub_;
+  ros::Publisher caption_pub_;  ///< scenario_caption: the goal's name and the simulated time, for rviz
+  int64_t caption_ns_ = -1;     ///< stamp of the last caption [ns, sim time]
   ros::ServiceClient set_pose_client_;
   std::unique_ptr<actionlib::SimpleActionClient<diffbot_msgs::GoToPoseAction>> action_;
 
