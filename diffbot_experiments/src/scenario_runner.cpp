@@ -32,8 +32,10 @@ constexpr double kPollPeriod = 0.001;
 constexpr uint32_t kQueueSize = 50000;
 /// The caption is renewed this often [s, sim time].
 constexpr double kCaptionPeriod = 0.1;
-/// The caption stands this far beside the goal (+y of odom) [m], with letters this high [m].
-constexpr double kCaptionOffset = 0.03;
+/// The caption stands this far beside the goal (+y of odom: clear of the robot on it) and above
+/// the ground (over the robot model) [m], with letters this high [m].
+constexpr double kCaptionOffset = 0.1;
+constexpr double kCaptionElevation = 0.3;
 constexpr double kCaptionHeight = 0.015;
 /// Subscriber queue of /diagnostics (only the latest state matters) [messages].
 constexpr uint32_t kDiagnosticsQueue = 10;
@@ -275,6 +277,7 @@ void ScenarioRunner::publishCaption(const ScenarioGoal& goal)
   caption.action = visualization_msgs::Marker::ADD;
   caption.pose.position.x = goal.pose.x;
   caption.pose.position.y = goal.pose.y + kCaptionOffset;
+  caption.pose.position.z = kCaptionElevation;
   caption.pose.orientation.w = 1.0;
   caption.scale.z = kCaptionHeight;
   caption.color.r = caption.color.g = caption.color.b = caption.color.a = 1.0f;
