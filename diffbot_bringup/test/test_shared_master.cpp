@@ -7,7 +7,6 @@
 #include <ros/ros.h>
 #include <signal.h>
 
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -33,36 +32,17 @@ constexpr double kRunTimeout = 120.0;
 /// The namespace both launches use.
 constexpr const char* kNamespace = "shared";
 
-/// Runs a shell command with ROS_MASTER_URI at `port`; its exit status (-1 when it did not exit).
-int onMaster(int port, const std::string& command, std::string* output = nullptr)
+/// Runs a shell command with ROS_MASTER_URI at `port` (diffbot_testing::runTool, its output in `dir`).
+diffbot_testing::ToolRun onMaster(int port, const std::string& dir, const std::string& command)
 {
-  const std::string line =
-      "env -u ROS_NAMESPACE ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(port) + " " + command + " 2>/dev/null";
-  FILE* pipe = ::popen(line.c_str(), "r");
-  if (pipe == nullptr)
-  {
-    return -1;
-  }
-  std::string text;
-  char buffer[256];
-  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr)
-  {
-    text += buffer;
-  }
-  const int status = ::pclose(pipe);
-  if (output != nullptr)
-  {
-    *output = text;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return diffbot_testing::runTool(
+      "env -u ROS_NAMESPACE ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(port) + " " + command, dir);
 }
 
 /// Starts a command in a process group of its own in the background; its group id (0 on failure).
-int startInBackground(int port, const std::string& command, const std::string& log)
+int startInBackground(int port, const std::string& dir, const std::string& command, const std::string& log)
 {
-  std::string pid;
-  onMaster(port, "setsid " + command + " > " + log + " 2>&1 < /dev/null & echo $!", &pid);
-  return std::atoi(pid.c_str());
+  return std::atoi(onMaster(port, dir, "setsid " + command + " > " + log + " 2>&1 < /dev/null & echo $!").out.c_str());
 }
 
 bool processAlive(int pid)
@@ -121,23 +101,24 @@ TEST_F(SharedMaster, FourPointsAfterTheBurgersControllerGiveTheFreshMastersSumma
   // On a master where the Burger's controller.launch ran first, in the same namespace.
   const int port = diffbot_testing::freePort();
   ASSERT_NE(port, 0);
-  master_group_ = startInBackground(port, "roscore -p " + std::to_string(port), dir.path() + "/roscore.log");
-  ASSERT_TRUE(waitFor([&] { return onMaster(port, "rosparam list") == 0; }, kMasterTimeout))
+  master_group_ = startInBackground(port, dir.path(), "roscore -p " + std::to_string(port), dir.path() + "/roscore.log");
+  ASSERT_TRUE(waitFor([&] { return onMaster(port, dir.path(), "rosparam list").exit_code == 0; }, kMasterTimeout))
       << "roscore did not come up (log: " << dir.path() << "/roscore.log)";
-  controller_group_ = startInBackground(port,
+  controller_group_ = startInBackground(port, dir.path(),
                                         "roslaunch --skip-log-check diffbot_control controller.launch ns:=" +
                                             std::string(kNamespace) + " config:=" + burger,
                                         dir.path() + "/burger.log");
   const std::string node = "/" + std::string(kNamespace) + "/posture_controller";
   const auto registered = [&] {
-    std::string nodes;
-    return onMaster(port, "rosnode list", &nodes) == 0 && ("\n" + nodes).find("\n" + node + "\n") != std::string::npos;
+    const diffbot_testing::ToolRun nodes = onMaster(port, dir.path(), "rosnode list");
+    return nodes.exit_code == 0 && ("\n" + nodes.out).find("\n" + node + "\n") != std::string::npos;
   };
   ASSERT_TRUE(waitFor(registered, kControllerTimeout))
       << "the Burger's controller did not come up (log: " << dir.path() << "/burger.log)";
-  std::string limit;
-  ASSERT_EQ(onMaster(port, "rosparam get /" + std::string(kNamespace) + "/max_linear_velocity", &limit), 0);
-  EXPECT_EQ(limit, "0.22\n") << "the Burger's limit is what the next launch must not inherit";
+  const diffbot_testing::ToolRun limit =
+      onMaster(port, dir.path(), "rosparam get /" + std::string(kNamespace) + "/max_linear_velocity");
+  ASSERT_EQ(limit.exit_code, 0) << limit.err;
+  EXPECT_EQ(limit.out, "0.22\n") << "the Burger's limit is what the next launch must not inherit";
   ::kill(-controller_group_, SIGINT);
   ASSERT_TRUE(waitFor([&] { return !processAlive(controller_group_); }, kControllerTimeout))
       << "the Burger's controller.launch did not end";

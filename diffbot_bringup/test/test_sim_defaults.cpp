@@ -73,10 +73,15 @@ TEST(BurgerFile, HasEveryKeyOfTheDefaultRobotAndTheControllersBurgerValues)
   XmlRpc::XmlRpcValue controller;
   ASSERT_EQ(diffbot_msgs::loadYamlKeys({ DIFFBOT_CONTROLLER_BURGER_YAML_PATH }, controller), "");
   ASSERT_GT(controller.size(), 0);
+  diffbot_msgs::ParamReader simulator_reader(burger.keys);
+  diffbot_msgs::ParamReader controller_reader(controller);
   for (const auto& entry : controller)
   {
-    EXPECT_EQ(yamlNumber(DIFFBOT_BURGER_YAML_PATH, entry.first), yamlNumber(DIFFBOT_CONTROLLER_BURGER_YAML_PATH, entry.first))
-        << entry.first << ": the simulator's Burger and the controller's differ";
+    double in_simulator = 0.0;
+    double in_controller = 0.0;
+    EXPECT_TRUE(simulator_reader.readDouble(entry.first, in_simulator)) << simulator_reader.error();
+    EXPECT_TRUE(controller_reader.readDouble(entry.first, in_controller)) << controller_reader.error();
+    EXPECT_EQ(in_simulator, in_controller) << entry.first << ": the simulator's Burger and the controller's differ";
   }
 }
 
