@@ -71,6 +71,14 @@ add_executable(sweep src/sweep_main.cpp)
 target_link_libraries(sweep ${PROJECT_NAME}_batch ${catkin_LIBRARIES})
 add_dependencies(sweep ${catkin_EXPORTED_TARGETS})
 
+# The gain search of tune (src/tune.h): ROS-free, evaluated by the batch engine; and its CLI
+# (rosrun diffbot_experiments tune), which writes tuned.yaml, table.md and the maps (plot_sweep.py).
+add_library(${PROJECT_NAME}_tune STATIC src/tune.cpp)
+target_link_libraries(${PROJECT_NAME}_tune ${PROJECT_NAME}_batch)
+add_executable(tune src/tune_main.cpp)
+target_link_libraries(tune ${PROJECT_NAME}_tune ${catkin_LIBRARIES})
+add_dependencies(tune ${catkin_EXPORTED_TARGETS})
+
 # The scenario runner node of the four-point experiment (diffbot_bringup's launch/four_points.launch).
 add_executable(scenario_runner src/scenario_runner.cpp src/scenario_runner_node.cpp)
 target_link_libraries(scenario_runner ${PROJECT_NAME}_scenario ${catkin_LIBRARIES})
@@ -78,7 +86,7 @@ add_dependencies(scenario_runner ${catkin_EXPORTED_TARGETS})
 
 # Fig. 6-8 from a results directory; the maps of a sweep.
 catkin_install_python(PROGRAMS scripts/plot_results.py scripts/plot_sweep.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS ${PROJECT_NAME}_batch ${PROJECT_NAME}_scenario scenario_runner sweep
+install(TARGETS ${PROJECT_NAME}_batch ${PROJECT_NAME}_scenario scenario_runner sweep tune
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -127,6 +135,19 @@ if(CATKIN_ENABLE_TESTING)
     DIFFBOT_DEFAULT_GRID_PATH="${PROJECT_SOURCE_DIR}/config/sweeps/default.yaml"
     DIFFBOT_COM_AHEAD_YAML_PATH="${diffbot_description_CONFIG_DIR}/robots/com_ahead.yaml"
     SWEEP_EXE="$<TARGET_FILE:sweep>")
+
+  # tune: the search on a synthetic problem (objectives, constraints, determinism, budget), the
+  # tuned.yaml and table texts, the search on the engine on 1 and 2 threads, the shipped tuned
+  # heavy.yaml against the shipped gains, and the tool end to end.
+  catkin_add_gtest(tune_test test/test_tune.cpp)
+  target_link_libraries(tune_test ${PROJECT_NAME}_tune)
+  add_dependencies(tune_test tune)
+  target_compile_definitions(tune_test PRIVATE DIFFBOT_ROBOT_YAML_PATH="${robot_yaml}"
+    DIFFBOT_CONTROLLER_YAML_PATH="${batch_controller_yaml}"
+    DIFFBOT_HEAVY_YAML_PATH="${diffbot_description_CONFIG_DIR}/robots/heavy.yaml"
+    DIFFBOT_TUNED_HEAVY_YAML_PATH="${PROJECT_SOURCE_DIR}/config/tuned/heavy.yaml"
+    DIFFBOT_DEFAULT_GRID_PATH="${PROJECT_SOURCE_DIR}/config/sweeps/default.yaml"
+    TUNE_EXE="$<TARGET_FILE:tune>")
 
   # plot_results.py on a generated fixture (python unittest, JUnit XML via rosunit.unitrun)
   catkin_run_tests_target(python plot_results python-plot_results.xml

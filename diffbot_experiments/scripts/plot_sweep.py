@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Maps of a sweep (rosrun diffbot_experiments sweep) from its output directory.
 
-Usage: plot_sweep.py <sweep_dir> [--mark SCENARIO.yaml]
+Usage: plot_sweep.py <sweep_dir> [--mark SCENARIO.yaml] [--side-by-side A,B]
 
 Reads, as written by the sweep:
   sweep.csv   gain_set,K1,K2,K3,run,start_x,start_y,start_yaw,goal_x,goal_y,goal_yaw,reached,
@@ -17,6 +17,9 @@ goal, starts on a grid of x, y and headings; one panel per start heading):
 and, when paths.csv is there, <G>_paths.png: every path in the x-y plane with the goals (Fig. 6
 for a sweep of config/four_points.yaml). --mark draws a scenario's starts, seen from each goal,
 on the grid maps (e.g. config/four_points.yaml: the paper's points A-D among their neighbours).
+--side-by-side A,B draws the time-to-reach and path-length maps of gain sets A and B on one colour
+scale and puts them side by side in <A>_vs_<B>_time_to_reach.png and <A>_vs_<B>_path_length.png
+(rosrun diffbot_experiments tune: shipped,tuned).
 Exit code 1 (and a message on stderr) when a file or a column is missing or unreadable.
 """
 
@@ -143,8 +146,9 @@ def colour_range(finite, discrete):
     return low, high, ""
 
 
-def grid_map(rows, name, title, value, path, marks, cmap="viridis", discrete=None):
-    """One panel per start heading; cells coloured by value(row) (None: not reached, grey)."""
+def grid_map(rows, name, title, value, path, marks, cmap="viridis", discrete=None, vrange=None):
+    """One panel per start heading; cells coloured by value(row) (None: not reached, grey); vrange: the
+    colour bar's (vmin, vmax) instead of the values' own."""
     goal = (rows[0]["goal_x"], rows[0]["goal_y"], rows[0]["goal_yaw"])
     headings = sorted({round(r["start_yaw"], ANGLE_DECIMALS) for r in rows})
     xs = sorted({r["start_x"] for r in rows})
@@ -157,6 +161,8 @@ def grid_map(rows, name, title, value, path, marks, cmap="viridis", discrete=Non
         grids[round(r["start_yaw"], ANGLE_DECIMALS)][iy[r["start_y"]], ix[r["start_x"]]] = np.nan if v is None else v
     finite = np.concatenate([g[np.isfinite(g)] for g in grids.values()])
     vmin, vmax, note = colour_range(finite, discrete)
+    if vrange is not None and not discrete and vrange[0] < vrange[1]:
+        vmin, vmax, note = vrange[0], vrange[1], ""
     ncols = min(PANEL_COLUMNS, len(headings))
     nrows = math.ceil(len(headings) / ncols)
     # One column: the title takes two lines, and the figure room for them.
@@ -224,11 +230,41 @@ def paths_figure(rows, paths, name, path):
     print(f"plot_sweep: wrote {path}", file=sys.stderr)
 
 
+def side_by_side(rows, names, sweep_dir, marks):
+    """The time-to-reach and path-length maps of two gain sets on one colour scale, side by side:
+    <A>_vs_<B>_time_to_reach.png and <A>_vs_<B>_path_length.png."""
+    sets = [[r for r in rows if r["gain_set"] == name] for name in names]
+    if any(not mine or not is_grid(mine) for mine in sets):
+        raise PlotError(f"--side-by-side: {', '.join(names)} must be gain sets of a grid sweep")
+    for column, title, cmap in [("time_to_reach", "time to reach [s]", "viridis"),
+                                ("path_length", "path length [m]", "magma")]:
+        values = [r[column] for mine in sets for r in mine if r["reached"]]
+        vrange = (min(values), max(values)) if values else None
+        images = []
+        for name, mine in zip(names, sets):
+            path = os.path.join(sweep_dir, f"{name}_{column}.png")
+            grid_map(mine, name, title, lambda r, c=column: r[c] if r["reached"] else None, path, marks, cmap=cmap,
+                     vrange=vrange)
+            images.append(plt.imread(path))
+        height = max(image.shape[0] for image in images)
+        padded = [np.vstack([image, np.ones((height - image.shape[0],) + image.shape[1:], image.dtype)])
+                  for image in images]
+        out = os.path.join(sweep_dir, f"{names[0]}_vs_{names[1]}_{column}.png")
+        plt.imsave(out, np.hstack(padded))
+        print(f"plot_sweep: wrote {out}", file=sys.stderr)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("sweep_dir")
     parser.add_argument("--mark", help="a scenario file whose starts are marked on the grid maps")
+    parser.add_argument("--side-by-side", metavar="A,B",
+                        help="also the maps of gain sets A and B on one colour scale, side by side")
     args = parser.parse_args()
+    names = args.side_by_side.split(",") if args.side_by_side else []
+    if args.side_by_side and len(names) != 2:
+        print(f"plot_sweep: --side-by-side '{args.side_by_side}' must name two gain sets, A,B", file=sys.stderr)
+        return 1
     try:
         rows = parse_sweep(os.path.join(args.sweep_dir, "sweep.csv"))
         paths_csv = os.path.join(args.sweep_dir, "paths.csv")
@@ -252,6 +288,9 @@ def main():
             if not is_grid(mine) and not paths:
                 print(f"plot_sweep: gain set {name}: not a grid and no paths.csv (sweep --paths): nothing to draw",
                       file=sys.stderr)
+        if names:
+            goal = (rows[0]["goal_x"], rows[0]["goal_y"], rows[0]["goal_yaw"])
+            side_by_side(rows, names, args.sweep_dir, scenario_marks(args.mark, goal) if args.mark else [])
     except PlotError as e:
         print(f"plot_sweep: {e}", file=sys.stderr)
         return 1
