@@ -22,16 +22,39 @@ constexpr std::size_t kAllPercent = 100;
 /// Most significant digits a double has in decimal [-].
 constexpr int kMaxDigits = 17;
 
-/// The search's directions in log-gain space (ln K1, ln K2, ln K3), in poll order.
-constexpr std::size_t kDirections = 6;
-constexpr std::array<std::array<double, 3>, kDirections> kDirection{ {
-    { 1.0, 1.0, 0.0 },    // K1 and K2 up: the same paths, faster
-    { -1.0, -1.0, 0.0 },  // ... down
-    { 0.0, 1.0, 0.0 },    // K2 up: K2 / K1 up
-    { 0.0, -1.0, 0.0 },   // K2 down
-    { 0.0, 0.0, 1.0 },    // K3 up
-    { 0.0, 0.0, -1.0 },   // K3 down
-} };
+/// The search's directions in log-gain space (ln K1, ln K2, ln K3): every move of one, two or three
+/// gains by one step, in poll order: K1 and K2 together first (the same paths, faster or slower),
+/// then one gain, then two, then three.
+constexpr std::size_t kDirections = 26;
+using Direction = std::array<double, 3>;
+
+std::array<Direction, kDirections> directions()
+{
+  std::array<Direction, kDirections> out{};
+  out[0] = { 1.0, 1.0, 0.0 };
+  out[1] = { -1.0, -1.0, 0.0 };
+  std::size_t n = 2;
+  constexpr std::array<double, 3> kSteps{ 1.0, -1.0, 0.0 };
+  for (int moved = 1; moved <= 3; ++moved)
+  {
+    for (const double a : kSteps)
+    {
+      for (const double b : kSteps)
+      {
+        for (const double c : kSteps)
+        {
+          const Direction d{ a, b, c };
+          const int nonzero = (a != 0.0) + (b != 0.0) + (c != 0.0);
+          if (nonzero == moved && d != out[0] && d != out[1])
+          {
+            out[n++] = d;
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
 
 std::size_t objectivePercent(TuneObjective objective)
 {
@@ -389,6 +412,7 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
     return c;
   };
 
+  const std::array<Direction, kDirections> kDirection = directions();
   double step = settings.initial_step;
   unsigned halvings = 0;
   std::size_t first_direction = 0;

@@ -6,9 +6,10 @@
 // (rosrun diffbot_experiments tune), the evaluation the batch engine (batch_engine.h) over the runs
 // of a grid (sweep.h). See docs/TUNE.md.
 //
-// The search: a compass (pattern) search in log-gain space from the given gains. Its directions, in
-// a fixed order: K1 and K2 up together (the same paths, faster), down together, K2 up (K2/K1 up), K2
-// down, K3 up, K3 down; each step multiplies by exp(+-step). The first direction that improves is
+// The search: a pattern search in log-gain space from the given gains. Its 26 directions move one, two
+// or all three gains by a step (a factor exp(+-step)), in a fixed order: K1 and K2 up together (the
+// same paths, faster), down together, then each gain alone, then two, then three (the path bound
+// often admits only a move of two at once, e.g. faster with a smaller K3). The first direction that improves is
 // taken and polled first again; when none improves the step is halved, until `refinements` halvings
 // or `max_evaluations` evaluations. Every candidate's gains are rounded to `significant_digits`
 // digits (so tuned.yaml holds short numbers that read back as the gains evaluated) and each gain
@@ -102,15 +103,15 @@ TuneEvaluate engineEvaluator(const EngineConfig& config, const std::vector<Batch
 
 /// Starting step of the search in log-gain space: a factor of 2 [-].
 constexpr double kDefaultTuneStep = 0.69314718055994531;
-/// Halvings of the step before the search ends: the last factor is 2^(1/8), 9 % [-].
-constexpr unsigned kDefaultTuneRefinements = 3;
-/// Evaluations of candidate gains at the most (the starting gains included) [-]: about 30 s of a
+/// Halvings of the step before the search ends: the last factor is 2^(1/4), 19 % [-].
+constexpr unsigned kDefaultTuneRefinements = 2;
+/// Evaluations of candidate gains at the most (the starting gains included) [-]: about 40 s of a
 /// 5000-start grid on two cores, the screened-out candidates costing a fraction of a full one.
-constexpr std::size_t kDefaultTuneEvaluations = 60;
+constexpr std::size_t kDefaultTuneEvaluations = 100;
 /// Significant digits of the candidates' gains [-].
 constexpr int kDefaultTuneDigits = 3;
 /// Share of the runs in the first stage of a candidate's evaluation, by time and by path ratio each [-].
-constexpr double kTuneScreenShare = 0.1;
+constexpr double kTuneScreenShare = 0.05;
 
 /// \brief How the search runs.
 struct TuneSettings

@@ -53,7 +53,7 @@ constexpr const char* kUsage =
     "                        shipped gains' worst on the grid)\n"
     "  --output DIR          where tuned.yaml, table.md, sweep.csv and the maps go (default: tune)\n"
     "  --threads N           worker threads (default: one per core)\n"
-    "  --evaluations N       candidate gain sets evaluated at the most (default 60)\n"
+    "  --evaluations N       candidate gain sets evaluated at the most (default 100)\n"
     "  --no-png              no maps (they need python3-matplotlib)\n";
 
 struct Args
@@ -333,7 +333,7 @@ int main(int argc, char** argv)
       return fail(kExitFailure, "the plot script failed (status " + std::to_string(status) + ")");
     }
   }
-  std::printf("tune: %s; K1 %s K2 %s K3 %s; %zu evaluations (%zu on every start) in %.1f s on %u threads; %s/tuned.yaml\n",
+  std::printf("tune: %s; K1 %s K2 %s K3 %s; %zu evaluations (%zu on every start) in %.1f s on %u thread(s); %s/tuned.yaml\n",
               summary, dx::formatNumber(result.best.k1).c_str(), dx::formatNumber(result.best.k2).c_str(),
               dx::formatNumber(result.best.k3).c_str(), result.evaluations, result.full_evaluations, wall,
               thread_count, args.output.c_str());
