@@ -101,19 +101,26 @@ GainKey keyOf(const diffbot_control::PostureGains& gains)
   return { gains.k1, gains.k2, gains.k3 };
 }
 
-/// How a candidate ranks: fewer violations (runs not reached or over the path bound) first, then the
-/// objective, then the sum of the times; lower is better.
+/// How a candidate ranks: fewer runs not reached first, then less path over the bound (the sum of
+/// the excess ratios), then the objective, then the sum of the times; lower is better.
 struct Score
 {
-  std::size_t violations = std::numeric_limits<std::size_t>::max();
+  std::size_t unreached = std::numeric_limits<std::size_t>::max();
+  double excess = std::numeric_limits<double>::infinity();
   double objective = std::numeric_limits<double>::infinity();
   double sum_time = std::numeric_limits<double>::infinity();
 
+  bool feasible() const { return unreached == 0 && excess == 0.0; }
+
   bool operator<(const Score& other) const
   {
-    if (violations != other.violations)
+    if (unreached != other.unreached)
     {
-      return violations < other.violations;
+      return unreached < other.unreached;
+    }
+    if (excess != other.excess)
+    {
+      return excess < other.excess;
     }
     if (objective != other.objective)
     {
@@ -145,8 +152,13 @@ struct Candidate
 Score scoreOf(const std::vector<RunOutcome>& outcomes, const GainStats& stats, TuneObjective objective, double bound)
 {
   Score score;
-  score.violations = static_cast<std::size_t>(
-      std::count_if(outcomes.begin(), outcomes.end(), [bound](const RunOutcome& o) { return violates(o, bound); }));
+  score.unreached = static_cast<std::size_t>(
+      std::count_if(outcomes.begin(), outcomes.end(), [](const RunOutcome& o) { return !o.reached; }));
+  score.excess = 0.0;
+  for (const RunOutcome& o : outcomes)
+  {
+    score.excess += overBound(o, bound) ? o.path_ratio - bound : 0.0;
+  }
   const double value = stats.objective(objective);
   score.objective = std::isnan(value) ? std::numeric_limits<double>::infinity() : value;
   score.sum_time = stats.sum_time;
@@ -359,7 +371,7 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
   result.start = best.gains;
   result.start_stats = best.stats;
   result.max_path_ratio = bound;
-  report(best.score.violations == 0 ? best.score.objective : std::numeric_limits<double>::quiet_NaN());
+  report(best.score.feasible() ? best.score.objective : std::numeric_limits<double>::quiet_NaN());
 
   const std::size_t rank = nearestRank(objectivePercent(settings.objective), run_count);
   std::map<GainKey, Score> seen{ { keyOf(best.gains), best.score } };
@@ -370,7 +382,7 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
     c.gains = gains;
     std::vector<RunOutcome> outcomes(run_count);
     std::vector<char> done(run_count, 0);
-    if (best.score.violations == 0)
+    if (best.score.feasible())
     {
       const std::vector<std::size_t> screen = screenIndices(best.outcomes, kTuneScreenShare);
       const std::vector<RunOutcome> first = evaluate(gains, screen);
@@ -442,7 +454,7 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
         first_direction = d;
         improved = true;
       }
-      report(best.score.violations == 0 ? best.score.objective : std::numeric_limits<double>::quiet_NaN());
+      report(best.score.feasible() ? best.score.objective : std::numeric_limits<double>::quiet_NaN());
       budget_left = result.evaluations < settings.max_evaluations;
     }
     if (!improved && budget_left)
@@ -457,7 +469,7 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
   }
   result.best = best.gains;
   result.best_stats = best.stats;
-  result.feasible = best.score.violations == 0;
+  result.feasible = best.score.feasible();
   return result;
 }
 

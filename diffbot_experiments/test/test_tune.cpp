@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -175,13 +176,13 @@ TEST(TuneSearch, anUnreachedStartIsLeftForGainsThatReachEveryStart)
 
 TEST(TuneSearch, theObjectiveChosenIsTheOneMinimised)
 {
-  // Run i's time: K1 helps the first 90 runs and hurts the last 10, so the median wants a large K1
-  // and the max a small one.
+  // Run i's time: K1 helps the first 90 runs and hurts the last 10 (which are the slower), so the
+  // median wants a large K1 and the max a small one.
   const TuneEvaluate evaluate = [](const PostureGains& g, const std::vector<std::size_t>& indices) {
     std::vector<RunOutcome> out;
     for (const std::size_t i : indices)
     {
-      const double t = i < 90 ? 10.0 / g.k1 : 1.0 + g.k1;
+      const double t = i < 90 ? 1.0 / g.k1 : 2.0 + g.k1;
       out.push_back({ true, t + 1e-3 * static_cast<double>(i), 1.0, false, false });
     }
     return out;
@@ -246,9 +247,22 @@ TEST(TuneYaml, theControllerFileWithTheNewGainsLoadsAsTheNodesLoadIt)
   EXPECT_EQ(tuned.controller.gains.k2, 12.0);
   EXPECT_EQ(tuned.controller.gains.k3, 1.5e-05);
   // Every other line as it was.
-  EXPECT_EQ(text.size() - text.find('\n') - 1 - shipped.size(),
-            std::string("2.83").size() + std::string("12.0").size() + std::string("1.5e-05").size() -
-                3 * std::string("2.0").size());
+  std::istringstream tuned_lines(text.substr(text.find('\n') + 1));
+  std::istringstream shipped_lines(shipped);
+  std::string a;
+  std::string b;
+  std::size_t lines = 0;
+  while (std::getline(shipped_lines, b))
+  {
+    ASSERT_TRUE(static_cast<bool>(std::getline(tuned_lines, a)));
+    if (b.rfind("K1:", 0) != 0 && b.rfind("K2:", 0) != 0 && b.rfind("K3:", 0) != 0)
+    {
+      EXPECT_EQ(a, b);
+      ++lines;
+    }
+  }
+  EXPECT_FALSE(static_cast<bool>(std::getline(tuned_lines, a)));
+  EXPECT_GT(lines, 10u);
   tuned.controller.gains = original.controller.gains;
   EXPECT_EQ(tuned.controller.control_rate, original.controller.control_rate);
   EXPECT_EQ(tuned.controller.patience, original.controller.patience);
@@ -294,7 +308,7 @@ TEST(TuneEngine, theSameGainsOnOneAndTwoThreads)
   ASSERT_EQ(loadEngineConfig({ DIFFBOT_CONTROLLER_YAML_PATH, DIFFBOT_HEAVY_YAML_PATH }, config), "");
   const std::vector<BatchRun> runs = smallGridRuns();
   TuneSettings settings;
-  settings.max_evaluations = 12;
+  settings.max_evaluations = 60;
   const TuneResult one = tuneGains(config.controller.gains, runs.size(), engineEvaluator(config, runs, 1), settings);
   const TuneResult two = tuneGains(config.controller.gains, runs.size(), engineEvaluator(config, runs, 2), settings);
   ASSERT_EQ(one.error, "");
@@ -430,3 +444,9 @@ TEST(TuneTool, badCommandLinesExitTwoAndBadDataOne)
 
 }  // namespace
 }  // namespace diffbot_experiments
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
