@@ -102,6 +102,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(batch_engine_nodes_test ${catkin_EXPORTED_TARGETS})
   # The same from a start off the origin, turned (test/batch_engine_start.yaml).
   add_rostest(test/batch_engine_start.test DEPENDENCIES batch_engine_nodes_test)
+  # The same with tuned gains: the paper's four points on the heavy robot with
+  # diffbot_experiments/config/tuned/heavy.yaml as four_points.launch's controller_config.
+  add_rostest(test/tuned_four_points.test DEPENDENCIES batch_engine_nodes_test)
 
   # four_points.launch in a namespace: all four goals reached, CSV headers and columns.
   add_rostest_gtest(scenario_four_points_test test/scenario_four_points.test test/test_scenario_four_points.cpp)

@@ -13,6 +13,7 @@
 <launch>
   <arg name="ns" default="/" doc="robot namespace (&quot;/&quot;: global; roslaunch refuses an empty ns)"/>
   <arg name="config" default="$(find diffbot_description)/config/diffbot.yaml" doc="parameter YAML"/>
+  <arg name="controller_config" default="$(find diffbot_control)/config/posture_controller.yaml" doc="the controller's gains, tolerances and timing (e.g. a tuned.yaml of rosrun diffbot_experiments tune)"/>
   <arg name="scenario" default="$(find diffbot_experiments)/config/four_points.yaml" doc="scenario YAML"/>
   <arg name="lockstep" default="true" doc="simulator waits for the controller's command at every control period: repeatable runs at any speed"/>
   <arg name="realtime_factor" default="0.0" doc="simulated s per wall s; 0 = as fast as possible (with lockstep the result does not depend on the speed)"/>
@@ -25,6 +26,7 @@
   <include file="$(find diffbot_bringup)/launch/diffbot.launch">
     <arg name="ns" value="$(arg ns)"/>
     <arg name="config" value="$(arg config)"/>
+    <arg name="controller_config" value="$(arg controller_config)"/>
     <arg name="realtime_factor" value="$(arg realtime_factor)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="rviz" value="$(arg rviz)"/>

@@ -49,6 +49,10 @@ TEST(BatchEngineNodes, sameRowsAsTheNodesToTheBit)
   double value = 0.0;
   ASSERT_TRUE(nh.getParam("K1", value));
   EXPECT_EQ(value, config.controller.gains.k1);
+  ASSERT_TRUE(nh.getParam("K2", value));
+  EXPECT_EQ(value, config.controller.gains.k2);
+  ASSERT_TRUE(nh.getParam("K3", value));
+  EXPECT_EQ(value, config.controller.gains.k3);
   ASSERT_TRUE(nh.getParam("control_rate", value));
   EXPECT_EQ(value, config.controller.control_rate);
   ASSERT_TRUE(nh.getParam("physics_rate", value));
