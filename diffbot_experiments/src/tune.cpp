@@ -323,6 +323,10 @@ std::string TuneSettings::validate() const
   {
     return "max_evaluations must be at least 1";
   }
+  if (!(budget > 0.0))
+  {
+    return "budget " + formatNumber(budget) + " must be > 0 grids";
+  }
   if (significant_digits < 1 || significant_digits > kMaxDigits)
   {
     return "significant_digits " + std::to_string(significant_digits) + " must be from 1 to 17";
@@ -330,7 +334,7 @@ std::string TuneSettings::validate() const
   return "";
 }
 
-TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run_count, const TuneEvaluate& evaluate,
+TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run_count, const TuneEvaluate& evaluate_runs,
                      const TuneSettings& settings, const TuneProgress& progress)
 {
   TuneResult result;
@@ -343,7 +347,7 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
   {
     result.error = "no runs to tune on";
   }
-  if (result.error.empty() && !evaluate)
+  if (result.error.empty() && !evaluate_runs)
   {
     result.error = "no evaluation";
   }
@@ -351,12 +355,20 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
   {
     return result;
   }
+  const auto evaluate = [&](const diffbot_control::PostureGains& gains, const std::vector<std::size_t>& indices) {
+    result.runs_evaluated += indices.size();
+    return evaluate_runs(gains, indices);
+  };
+  const double max_runs = settings.budget * static_cast<double>(run_count);
+  const auto budgetLeft = [&] {
+    return result.evaluations < settings.max_evaluations && static_cast<double>(result.runs_evaluated) < max_runs;
+  };
   std::vector<std::size_t> all(run_count);
   std::iota(all.begin(), all.end(), 0);
   const auto report = [&](double best_objective) {
     if (progress)
     {
-      progress(result.evaluations, best_objective);
+      progress(result.evaluations, result.runs_evaluated, best_objective);
     }
   };
 
@@ -428,7 +440,7 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
   double step = settings.initial_step;
   unsigned halvings = 0;
   std::size_t first_direction = 0;
-  bool budget_left = result.evaluations < settings.max_evaluations;
+  bool budget_left = budgetLeft();
   while (budget_left)
   {
     bool improved = false;
@@ -455,7 +467,7 @@ TuneResult tuneGains(const diffbot_control::PostureGains& start, std::size_t run
         improved = true;
       }
       report(best.score.feasible() ? best.score.objective : std::numeric_limits<double>::quiet_NaN());
-      budget_left = result.evaluations < settings.max_evaluations;
+      budget_left = budgetLeft();
     }
     if (!improved && budget_left)
     {

@@ -11,7 +11,7 @@
 // same paths, faster), down together, then each gain alone, then two, then three (the path bound
 // often admits only a move of two at once, e.g. faster with a smaller K3). The first direction that improves is
 // taken and polled first again; when none improves the step is halved, until `refinements` halvings
-// or `max_evaluations` evaluations. Every candidate's gains are rounded to `significant_digits`
+// or the budget (of runs simulated, or of candidates) is spent. Every candidate's gains are rounded to `significant_digits`
 // digits (so tuned.yaml holds short numbers that read back as the gains evaluated) and each gain
 // set is evaluated at most once. No random numbers: the same problem gives the same gains on any
 // number of threads.
@@ -101,13 +101,17 @@ using TuneEvaluate =
 /// \brief The batch engine as a TuneEvaluate: `config` with the gains replaced, over `runs`, on `threads` threads.
 TuneEvaluate engineEvaluator(const EngineConfig& config, const std::vector<BatchRun>& runs, unsigned threads);
 
-/// Starting step of the search in log-gain space: a factor of 2 [-].
-constexpr double kDefaultTuneStep = 0.69314718055994531;
-/// Halvings of the step before the search ends: the last factor is 2^(1/4), 19 % [-].
-constexpr unsigned kDefaultTuneRefinements = 2;
-/// Evaluations of candidate gains at the most (the starting gains included) [-]: about 40 s of a
-/// 5000-start grid on two cores, the screened-out candidates costing a fraction of a full one.
-constexpr std::size_t kDefaultTuneEvaluations = 100;
+/// Starting step of the search in log-gain space: a factor of 2^(1/4), 19 % [-]. Larger first steps
+/// are wasted where the path bound is tight: on the shipped robots every move by a factor 2 or
+/// sqrt(2) breaks it.
+constexpr double kDefaultTuneStep = 0.17328679513998633;
+/// Halvings of the step before the search ends: the last factor is 2^(1/8), 9 % [-].
+constexpr unsigned kDefaultTuneRefinements = 1;
+/// Evaluations of candidate gains at the most (the starting gains included) [-].
+constexpr std::size_t kDefaultTuneEvaluations = 1000;
+/// Runs simulated at most, in whole grids (a screened-out candidate costs a tenth of one) [-]: the
+/// search's time, about 1 s a grid of 5000 starts on two cores, 25 s for the default grid.
+constexpr double kDefaultTuneBudget = 24.0;
 /// Significant digits of the candidates' gains [-].
 constexpr int kDefaultTuneDigits = 3;
 /// Share of the runs in the first stage of a candidate's evaluation, by time and by path ratio each [-].
@@ -122,6 +126,9 @@ struct TuneSettings
   double initial_step = kDefaultTuneStep;              ///< [-], natural log of the first factor, > 0
   unsigned refinements = kDefaultTuneRefinements;      ///< halvings of the step [-]
   std::size_t max_evaluations = kDefaultTuneEvaluations;  ///< candidates evaluated at the most, >= 1 [-]
+  /// Runs simulated at most, in whole grids of the problem's runs [-], > 0; infinity: no bound. A
+  /// search stops before the candidate that would start beyond it.
+  double budget = kDefaultTuneBudget;
   int significant_digits = kDefaultTuneDigits;         ///< of every candidate gain, 1 to 17 [-]
 
   /// \brief Empty when valid, otherwise one line naming the field and its value.
@@ -131,9 +138,10 @@ struct TuneSettings
 /**
  * \brief Told after each candidate evaluation (main thread).
  * \param evaluations candidates evaluated so far [-]
+ * \param runs runs simulated so far [-]
  * \param best_objective the best feasible statistic so far [s]; NaN while none is feasible
  */
-using TuneProgress = std::function<void(std::size_t evaluations, double best_objective)>;
+using TuneProgress = std::function<void(std::size_t evaluations, std::size_t runs, double best_objective)>;
 
 /// \brief The outcome of a search.
 struct TuneResult
@@ -148,6 +156,7 @@ struct TuneResult
   bool feasible = false;
   std::size_t evaluations = 0;              ///< candidates evaluated [-]
   std::size_t full_evaluations = 0;         ///< ... of them on every run (the others screened out) [-]
+  std::size_t runs_evaluated = 0;           ///< runs simulated, all candidates together [-]
 };
 
 /**

@@ -38,12 +38,15 @@ constexpr std::size_t kBarWidth = 40;
 constexpr long kMaxThreads = 1024;
 /// Most candidate evaluations --evaluations takes [-].
 constexpr long kMaxEvaluations = 100000;
+/// Smallest --budget: a tenth of a grid, one screened candidate [grids].
+constexpr double kMinBudget = 0.1;
 /// Per cent in one [-].
 constexpr double kPercent = 100.0;
 
 constexpr const char* kUsage =
     "usage: tune --config ROBOT.yaml [--controller FILE] [--grid FILE] [--objective p95|median|max]\n"
-    "            [--max-path-ratio R] [--output DIR] [--threads N] [--evaluations N] [--no-png]\n"
+    "            [--max-path-ratio R] [--output DIR] [--threads N] [--budget GRIDS] [--evaluations N]\n"
+    "            [--no-png]\n"
     "  --config FILE         the robot (e.g. diffbot_description/config/robots/heavy.yaml)\n"
     "  --controller FILE     the controller's keys, loaded first, and the file tuned.yaml copies\n"
     "                        (default: diffbot_control/config/posture_controller.yaml)\n"
@@ -53,7 +56,9 @@ constexpr const char* kUsage =
     "                        shipped gains' worst on the grid)\n"
     "  --output DIR          where tuned.yaml, table.md, sweep.csv and the maps go (default: tune)\n"
     "  --threads N           worker threads (default: one per core)\n"
-    "  --evaluations N       candidate gain sets evaluated at the most (default 100)\n"
+    "  --budget GRIDS        runs simulated at most, in whole grids (default 24: about 25 s of the\n"
+    "                        default grid on two cores)\n"
+    "  --evaluations N       candidate gain sets evaluated at the most (default 1000)\n"
     "  --no-png              no maps (they need python3-matplotlib)\n";
 
 struct Args
@@ -66,6 +71,7 @@ struct Args
   std::string output = "tune";
   std::string threads;
   std::string evaluations;
+  std::string budget;
   bool png = true;
 };
 
@@ -88,6 +94,18 @@ std::string readCount(const std::string& option, const std::string& text, long m
   return "";
 }
 
+/// A finite number of at least `least`, or an error line naming the option.
+std::string readNumber(const std::string& option, const std::string& text, double least, double& value)
+{
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) || value < least)
+  {
+    return option + " '" + text + "' must be a number >= " + dx::formatNumber(least);
+  }
+  return "";
+}
+
 /// Parses the arguments; returns an error line, or empty. `help` is set for -h/--help.
 std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& help)
 {
@@ -96,6 +114,7 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
     { "--grid", &out.grid },             { "--objective", &out.objective },
     { "--max-path-ratio", &out.max_path_ratio }, { "--output", &out.output },
     { "--threads", &out.threads },       { "--evaluations", &out.evaluations },
+    { "--budget", &out.budget },
   };
   for (std::size_t i = 0; i < args.size(); ++i)
   {
@@ -130,12 +149,13 @@ std::string packageFile(const std::string& package, const std::string& relative)
   return path.empty() ? std::string() : path + "/" + relative;
 }
 
-/// Redraws "tune [#####.....] 12/60 evaluations, best p95 3.210 s" on stderr.
-void drawProgress(std::size_t done, std::size_t most, double best, const char* objective)
+/// Redraws "tune [#####.....] 12.5/24 grids, 40 candidates, best p95 3.210 s" on stderr.
+void drawProgress(double grids, double budget, std::size_t candidates, double best, const char* objective)
 {
-  const std::size_t filled = std::min(kBarWidth, kBarWidth * done / most);
+  const std::size_t filled = std::min(kBarWidth, static_cast<std::size_t>(kBarWidth * grids / budget));
   const std::string bar = std::string(filled, '#') + std::string(kBarWidth - filled, '.');
-  std::fprintf(stderr, "\rtune [%s] %zu/%zu evaluations, best %s %.3f s ", bar.c_str(), done, most, objective, best);
+  std::fprintf(stderr, "\rtune [%s] %.1f/%g grids, %zu candidates, best %s %.3f s ", bar.c_str(), grids, budget,
+               candidates, objective, best);
   std::fflush(stderr);
 }
 
@@ -201,12 +221,11 @@ int main(int argc, char** argv)
   }
   if (error.empty() && !args.max_path_ratio.empty())
   {
-    char* end = nullptr;
-    settings.max_path_ratio = std::strtod(args.max_path_ratio.c_str(), &end);
-    error = end != args.max_path_ratio.c_str() + args.max_path_ratio.size() || args.max_path_ratio.empty() ||
-                    !std::isfinite(settings.max_path_ratio) || settings.max_path_ratio < 1.0
-                ? "--max-path-ratio '" + args.max_path_ratio + "' must be a number >= 1"
-                : "";
+    error = readNumber("--max-path-ratio", args.max_path_ratio, 1.0, settings.max_path_ratio);
+  }
+  if (error.empty() && !args.budget.empty())
+  {
+    error = readNumber("--budget", args.budget, kMinBudget, settings.budget);
   }
   if (!error.empty())
   {
@@ -249,10 +268,11 @@ int main(int argc, char** argv)
   const auto wall_start = std::chrono::steady_clock::now();
   const dx::TuneResult result = dx::tuneGains(
       config.controller.gains, runs.size(), dx::engineEvaluator(config, runs, thread_count), settings,
-      [&](std::size_t done, double best) {
+      [&](std::size_t candidates, std::size_t simulated, double best) {
         if (bar)
         {
-          drawProgress(done, settings.max_evaluations, best, dx::objectiveName(settings.objective));
+          drawProgress(static_cast<double>(simulated) / static_cast<double>(runs.size()), settings.budget, candidates,
+                       best, dx::objectiveName(settings.objective));
         }
       });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -333,9 +353,11 @@ int main(int argc, char** argv)
       return fail(kExitFailure, "the plot script failed (status " + std::to_string(status) + ")");
     }
   }
-  std::printf("tune: %s; K1 %s K2 %s K3 %s; %zu evaluations (%zu on every start) in %.1f s on %u thread(s); %s/tuned.yaml\n",
+  std::printf("tune: %s; K1 %s K2 %s K3 %s; %zu candidates (%zu on every start, %.1f grids) in %.1f s on %u "
+              "thread(s); %s/tuned.yaml\n",
               summary, dx::formatNumber(result.best.k1).c_str(), dx::formatNumber(result.best.k2).c_str(),
-              dx::formatNumber(result.best.k3).c_str(), result.evaluations, result.full_evaluations, wall,
-              thread_count, args.output.c_str());
+              dx::formatNumber(result.best.k3).c_str(), result.evaluations, result.full_evaluations,
+              static_cast<double>(result.runs_evaluated) / static_cast<double>(runs.size()), wall, thread_count,
+              args.output.c_str());
   return 0;
 }

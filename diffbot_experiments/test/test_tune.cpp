@@ -163,10 +163,10 @@ TEST(TuneSearch, aTighterPathBoundIsKeptAndCostsTime)
 TEST(TuneSearch, anUnreachedStartIsLeftForGainsThatReachEveryStart)
 {
   Synthetic problem;
-  // K2 < K1: no run reached; the search must first find K2 > K1.
+  // K2 < K1: no run reached; the search must first find K2 > K1 (one step up of K2).
   TuneSettings settings;
   settings.max_path_ratio = 2.0;
-  const TuneResult r = tuneGains({ 2.0, 1.0, 2.0 }, kSyntheticRuns, problem.evaluate(), settings);
+  const TuneResult r = tuneGains({ 2.0, 1.8, 2.0 }, kSyntheticRuns, problem.evaluate(), settings);
   ASSERT_EQ(r.error, "");
   EXPECT_EQ(r.start_stats.reached, 0u);
   EXPECT_TRUE(r.feasible);
@@ -211,10 +211,24 @@ TEST(TuneSearch, theBudgetAndBadSettingsAreKept)
   EXPECT_EQ(r.best.k1, 2.0);
   EXPECT_EQ(r.best.k2, 6.0);
   EXPECT_EQ(problem.runs_evaluated, kSyntheticRuns);
+  EXPECT_EQ(r.runs_evaluated, kSyntheticRuns);
+
+  // A budget of 3.5 grids: the search starts no candidate once 3.5 grids of runs are simulated.
+  Synthetic runs_bounded;
+  TuneSettings grids;
+  grids.budget = 3.5;
+  const TuneResult rb = tuneGains({ 2.0, 6.0, 2.0 }, kSyntheticRuns, runs_bounded.evaluate(), grids);
+  EXPECT_EQ(rb.runs_evaluated, runs_bounded.runs_evaluated);
+  EXPECT_GE(rb.runs_evaluated, 350u);
+  EXPECT_LT(rb.runs_evaluated, 350u + kSyntheticRuns);
 
   TuneSettings bad;
   bad.max_path_ratio = 0.5;
   EXPECT_NE(tuneGains({ 2.0, 6.0, 2.0 }, kSyntheticRuns, problem.evaluate(), bad).error.find("max_path_ratio"),
+            std::string::npos);
+  TuneSettings no_budget;
+  no_budget.budget = 0.0;
+  EXPECT_NE(tuneGains({ 2.0, 6.0, 2.0 }, kSyntheticRuns, problem.evaluate(), no_budget).error.find("budget"),
             std::string::npos);
   EXPECT_NE(tuneGains({ 0.0, 6.0, 2.0 }, kSyntheticRuns, problem.evaluate(), TuneSettings{}).error.find("K1"),
             std::string::npos);
@@ -419,7 +433,7 @@ TEST(TuneTool, badCommandLinesExitTwoAndBadDataOne)
   ASSERT_FALSE(dir.path().empty());
   const std::string robot = " --config '" + std::string(DIFFBOT_ROBOT_YAML_PATH) + "'";
   for (const std::string& args : { std::string(""), robot + " --objective mean", robot + " --threads 0",
-                                   robot + " --evaluations x", robot + " --max-path-ratio 0.5", robot + " --bogus",
+                                   robot + " --evaluations x", robot + " --max-path-ratio 0.5", robot + " --budget 0", robot + " --bogus",
                                    robot + " --output" })
   {
     const ToolRun run = runTool(tuneCommand(args), dir.path());

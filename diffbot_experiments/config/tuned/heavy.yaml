@@ -1,4 +1,4 @@
-# tune (diffbot_experiments): posture_controller.yaml with K1, K2, K3 for heavy.yaml on default.yaml: p95 4.800 s (shipped 6.380 s, -24.8 %), 5000 of 5000 starts reached, worst path ratio 1.503 <= 1.524
+# tune (diffbot_experiments): posture_controller.yaml with K1, K2, K3 for heavy.yaml on default.yaml: p95 4.680 s (shipped 6.380 s, -26.6 %), 5000 of 5000 starts reached, worst path ratio 1.520 <= 1.524
 # posture_controller_node: the gains, tolerances and timing of the paper's posture law (Cerkala et
 # al. 2015, section III), for any robot. Loaded into the robot's namespace by
 # diffbot_control/launch/controller.launch and diffbot_bringup/launch/diffbot.launch, before the
@@ -11,8 +11,8 @@
 # the velocity limits; 2 / 6 / 2 reaches the paper's points in 3-6 s and keeps the reversing start
 # for A (1 / 3 / 2 takes 6-10 s). All three must be > 0 (Lyapunov argument of Aicardi et al.).
 K1: 4.77                     # gain on rho in v = K1 rho cos(alpha) [1/s]
-K2: 8.49                     # gain on alpha in omega (eq 24) [1/s]
-K3: 1.0                      # weight of delta in omega (eq 24) [-]
+K2: 6.55                     # gain on alpha in omega (eq 24) [1/s]
+K3: 0.771                    # weight of delta in omega (eq 24) [-]
 control_rate: 50.0           # controller timer [Hz]
 xy_tolerance: 0.005          # goal reached when rho below this [m]
 yaw_tolerance: 0.02          # ... and |goal yaw - yaw| below this [rad]
