@@ -6,21 +6,21 @@
 // (rosrun diffbot_experiments tune), the evaluation the batch engine (batch_engine.h) over the runs
 // of a grid (sweep.h). See docs/TUNE.md.
 //
-// The search: a pattern search in log-gain space from the given gains. Its 26 directions move one, two
-// or all three gains by a step (a factor exp(+-step)), in a fixed order: K1 and K2 up together (the
-// same paths, faster), down together, then each gain alone, then two, then three (the path bound
-// often admits only a move of two at once, e.g. faster with a smaller K3). The first direction that improves is
-// taken and polled first again; when none improves the step is halved, until `refinements` halvings
-// or the budget (of runs simulated, or of candidates) is spent. Every candidate's gains are rounded to `significant_digits`
-// digits (so tuned.yaml holds short numbers that read back as the gains evaluated) and each gain
-// set is evaluated at most once. No random numbers: the same problem gives the same gains on any
-// number of threads.
+// The search: a pattern search in log-gain space from the given gains. Its 26 directions move one,
+// two or all three gains by a step (a factor exp(+-step)), in a fixed order: K1 and K2 up together
+// (the same paths, faster), down together, then each gain alone, then two, then three (the path
+// bound often admits only a move of two at once, e.g. faster with a smaller K3). The first
+// direction that improves is taken and polled first again; when none improves the step is halved,
+// until `refinements` halvings or until the budget (of runs simulated, or of candidates) is spent.
+// Every candidate's gains are rounded to `significant_digits` digits (so tuned.yaml holds short
+// numbers that read back as the gains evaluated) and each gain set is evaluated at most once. No
+// random numbers and no clock: the same problem gives the same gains on any number of threads.
 //
 // A candidate is evaluated in two stages: first the runs that are hardest for the current best
 // gains (the longest times and the longest path ratios); when these already show that it cannot
 // beat the best (a start not reached, a path over the bound, or enough times above the best's
-// statistic), the rest is not run. The order of candidates and the stages depend only on
-// results, so this changes nothing but the time taken.
+// statistic), the rest is not run. Such a candidate would have lost anyway, so this changes only
+// the time taken (and with it how far a budget of runs reaches).
 
 #include "diffbot_experiments/batch_engine.h"
 #include <diffbot_control/posture_law.h>
