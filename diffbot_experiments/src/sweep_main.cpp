@@ -1,11 +1,14 @@
 // rosrun diffbot_experiments sweep: the four-point experiment for every start on a grid around a goal
 // (or for a scenario's goals), for one or more gain sets, in-process by the batch engine on every
 // core. Writes sweep.csv (one row per run), optionally paths.csv, and the maps drawn by
-// scripts/plot_sweep.py. See diffbot_experiments/README.md and include/diffbot_experiments/sweep.h.
+// scripts/plot_sweep.py. With --shard K/N, the K-th of N parts of the runs into a shard file, and
+// `sweep merge DIR...` joins the shards into the one sweep.csv (and maps). See
+// diffbot_experiments/README.md, docs/SWEEP.md and src/sweep.h.
 
 #include <ros/package.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -17,6 +20,7 @@
 #include <vector>
 
 #include "sweep.h"
+#include "yaml_fields.h"
 #include "diffbot_msgs/python_script.h"
 
 namespace
@@ -25,6 +29,7 @@ using diffbot_experiments::BatchResult;
 using diffbot_experiments::BatchRun;
 using diffbot_experiments::EngineConfig;
 using diffbot_experiments::GainSet;
+using diffbot_experiments::RunRange;
 using diffbot_experiments::SweepSpec;
 
 constexpr int kExitFailure = 1;
@@ -39,7 +44,8 @@ constexpr int kProgressPeriodMs = 200;
 
 constexpr const char* kUsage =
     "usage: sweep (--grid FILE | --scenario FILE) [--config ROBOT.yaml] [--controller FILE]\n"
-    "             [--output DIR] [--threads N] [--paths] [--no-png] [--mark SCENARIO]\n"
+    "             [--output DIR] [--threads N] [--paths] [--no-png] [--mark SCENARIO] [--shard K/N]\n"
+    "       sweep merge [--output DIR] [--no-png] [--mark SCENARIO] SHARD_DIR...\n"
     "  --grid FILE        starts on a grid around a goal, gain sets; a bare name (default, gains)\n"
     "                     is a shipped config/sweeps/ grid\n"
     "  --scenario FILE    a scenario's goals from its start instead (e.g. config/four_points.yaml: Fig. 6)\n"
@@ -49,7 +55,11 @@ constexpr const char* kUsage =
     "  --threads N        worker threads (default: one per core)\n"
     "  --paths            also write every run's path (paths.csv, at most 1000 runs)\n"
     "  --no-png           no maps (they need python3-matplotlib)\n"
-    "  --mark SCENARIO    mark a scenario's starts, seen from its goals, on the maps (config/four_points.yaml)\n";
+    "  --mark SCENARIO    mark a scenario's starts, seen from its goals, on the maps (config/four_points.yaml)\n"
+    "  --shard K/N        only the K-th (1 to N) of N contiguous parts of the runs, into DIR/shard_K_of_N.csv;\n"
+    "                     no maps (sweep merge draws them)\n"
+    "  merge SHARD_DIR... the shard files (shard_K_of_N.csv) in the folders, every K once, into the one\n"
+    "                     sweep.csv (and paths.csv, maps) of the whole sweep in --output\n";
 
 int fail(int code, const std::string& message)
 {
@@ -68,6 +78,8 @@ struct Args
   unsigned threads = 0;
   bool paths = false;
   bool png = true;
+  std::size_t shard_index = 0;  ///< K of --shard K/N (1-based); 0: the whole sweep
+  std::size_t shard_count = 0;  ///< N of --shard K/N
 };
 
 /// Parses the arguments; returns an error line, or empty. `help` is set for -h/--help.
@@ -98,7 +110,7 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
                           : a == "--output"   ? &out.output
                           : a == "--mark"     ? &out.mark
                                               : nullptr;
-    if (target == nullptr && a != "--threads")
+    if (target == nullptr && a != "--threads" && a != "--shard")
     {
       return "unknown argument '" + a + "'";
     }
@@ -110,6 +122,15 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
     if (target != nullptr)
     {
       *target = value;
+      continue;
+    }
+    if (a == "--shard")
+    {
+      const std::string error = diffbot_experiments::parseShardArg(value, out.shard_index, out.shard_count);
+      if (!error.empty())
+      {
+        return error;
+      }
       continue;
     }
     size_t used = 0;
@@ -132,7 +153,54 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
   {
     return "give one of --grid or --scenario";
   }
+  if (out.shard_count != 0 && !out.mark.empty())
+  {
+    return "--mark is for the maps, which sweep merge draws: give it there, not with --shard";
+  }
   return "";
+}
+
+/// The arguments of `sweep merge`.
+struct MergeArgs
+{
+  std::string output = "sweep";
+  std::string mark;
+  bool png = true;
+  std::vector<std::string> inputs;  ///< the shard folders (or shard files)
+};
+
+/// Parses the arguments after "merge"; returns an error line, or empty. `help` is set for -h/--help.
+std::string parseMergeArgs(const std::vector<std::string>& args, MergeArgs& out, bool& help)
+{
+  for (size_t i = 0; i < args.size(); ++i)
+  {
+    const std::string& a = args[i];
+    if (a == "-h" || a == "--help")
+    {
+      help = true;
+      return "";
+    }
+    if (a == "--no-png")
+    {
+      out.png = false;
+      continue;
+    }
+    if (a == "--output" || a == "--mark")
+    {
+      if (i + 1 >= args.size())
+      {
+        return "merge: " + a + " needs a value";
+      }
+      (a == "--output" ? out.output : out.mark) = args[++i];
+      continue;
+    }
+    if (a.rfind("-", 0) == 0)
+    {
+      return "merge: unknown argument '" + a + "'";
+    }
+    out.inputs.push_back(a);
+  }
+  return out.inputs.empty() ? "merge: give the folders of the shards" : "";
 }
 
 /// Draws "[#####.....]  45 % 4500/10000 runs" on the terminal while the batch runs.
@@ -206,10 +274,138 @@ std::string gridPath(const std::string& given)
   return !shipped.empty() && std::filesystem::exists(shipped) ? shipped : given;
 }
 
+/// Draws the maps of the sweep in `output` by plot_sweep.py; returns the exit code (0: drawn).
+int drawMaps(const std::string& output, const std::string& mark)
+{
+  const std::string script = diffbot_msgs::findScript(kPlotScript, ros::package::getPath("diffbot_experiments"));
+  if (script.empty())
+  {
+    return fail(kExitFailure, std::string("cannot find ") + kPlotScript + " (source the workspace, or --no-png)");
+  }
+  std::vector<std::string> plot_args{ output };
+  if (!mark.empty())
+  {
+    plot_args.insert(plot_args.end(), { "--mark", mark });
+  }
+  const int status = diffbot_msgs::runPythonScript(script, plot_args);
+  if (status != 0)
+  {
+    return fail(kExitFailure, "the plot script failed (status " + std::to_string(status) + ")");
+  }
+  return 0;
+}
+
+/// Writes `text` to `path` whole or not at all (a temporary file, then renamed); false on failure.
+bool writeWhole(const std::string& path, const std::string& text)
+{
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out)
+    {
+      return false;
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temporary, path, ec);
+  return !ec;
+}
+
+/// sweep merge: reads the shard files of the folders, merges them, writes sweep.csv (paths.csv), the maps.
+int mergeMain(const std::vector<std::string>& argv)
+{
+  MergeArgs args;
+  bool help = false;
+  const std::string usage_error = parseMergeArgs(argv, args, help);
+  if (help)
+  {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!usage_error.empty())
+  {
+    std::cerr << "sweep: " << usage_error << "\n" << kUsage;
+    return kExitUsage;
+  }
+  std::vector<std::string> files;
+  for (const std::string& input : args.inputs)
+  {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(input, ec))
+    {
+      files.push_back(input);
+      continue;
+    }
+    if (!std::filesystem::is_directory(input, ec))
+    {
+      return fail(kExitFailure, "merge: '" + input + "' is no folder of shards");
+    }
+    std::vector<std::string> found;
+    for (const auto& entry : std::filesystem::directory_iterator(input, ec))
+    {
+      if (diffbot_experiments::isShardFileName(entry.path().filename().string()))
+      {
+        found.push_back(entry.path().string());
+      }
+    }
+    if (found.empty())
+    {
+      return fail(kExitFailure, "merge: '" + input + "' holds no shard file (shard_K_of_N.csv)");
+    }
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  std::vector<diffbot_experiments::ShardFile> shards;
+  for (const std::string& file : files)
+  {
+    diffbot_experiments::ShardFile shard;
+    shard.source = file;
+    std::string error = diffbot_experiments::yaml_fields::readTextFile(file, shard.text);
+    if (!error.empty())
+    {
+      return fail(kExitFailure, "merge: " + error);
+    }
+    // Its paths file beside it, when there (mergeShards() checks it against the header).
+    const std::string paths_file = file.substr(0, file.size() - std::string(".csv").size()) + "_paths.csv";
+    error = std::filesystem::exists(paths_file) ? diffbot_experiments::yaml_fields::readTextFile(paths_file, shard.paths)
+                                                : "";
+    if (!error.empty())
+    {
+      return fail(kExitFailure, "merge: " + error);
+    }
+    shards.push_back(shard);
+  }
+  diffbot_experiments::MergedSweep merged;
+  const std::string error = diffbot_experiments::mergeShards(shards, merged);
+  if (!error.empty())
+  {
+    return fail(kExitFailure, "merge: " + error);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(args.output, ec);
+  const std::string csv_path = args.output + "/sweep.csv";
+  if (ec || !writeWhole(csv_path, merged.csv) ||
+      (!merged.paths.empty() && !writeWhole(args.output + "/paths.csv", merged.paths)))
+  {
+    return fail(kExitFailure, "merge: cannot write into '" + args.output + "'");
+  }
+  std::printf("sweep merge: %zu shards, %zu runs (%zu gain set%s), %zu reached, %zu not; %s\n", merged.shards,
+              merged.runs, merged.gain_sets, merged.gain_sets == 1 ? "" : "s", merged.reached,
+              merged.runs - merged.reached, csv_path.c_str());
+  std::fflush(stdout);
+  return args.png ? drawMaps(args.output, args.mark) : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
 {
+  if (argc > 1 && std::string(argv[1]) == "merge")
+  {
+    return mergeMain(std::vector<std::string>(argv + 2, argv + argc));
+  }
   Args args;
   bool help = false;
   const std::string usage_error = parseArgs(std::vector<std::string>(argv + 1, argv + argc), args, help);
@@ -281,51 +477,96 @@ int main(int argc, char** argv)
     }
     configs.push_back(with_gains);
   }
+  // The runs of this shard, [range.begin, range.end) of the sweep's order (gain set slowest), or all.
+  const bool sharded = args.shard_count != 0;
+  const RunRange range = sharded ? diffbot_experiments::shardRange(args.shard_index, args.shard_count, total)
+                                 : RunRange{ 0, total };
+  const size_t count = range.end - range.begin;
+  diffbot_experiments::ShardHeader shard;
+  if (sharded)
+  {
+    std::vector<std::string> config_texts;
+    for (const std::string& file : { args.controller, args.config })
+    {
+      config_texts.emplace_back();
+      error = diffbot_experiments::yaml_fields::readTextFile(file, config_texts.back());
+      if (!error.empty())
+      {
+        return fail(kExitFailure, error);
+      }
+    }
+    shard = { args.shard_index, args.shard_count, range.begin, range.end, total, args.paths,
+              diffbot_experiments::sweepFingerprint(runs, sets, config_texts) };
+  }
+  // A shard's files are written under a temporary name and renamed when whole: a shard cut short
+  // (its job killed) leaves no shard file for merge to take.
+  const std::string temporary = sharded ? ".tmp" : "";
   std::error_code ec;
   std::filesystem::create_directories(args.output, ec);
-  const std::string csv_path = args.output + "/sweep.csv";
-  std::ofstream csv(csv_path);
+  const std::string csv_path =
+      args.output + "/" + (sharded ? diffbot_experiments::shardFileName(args.shard_index, args.shard_count) : "sweep.csv");
+  const std::string paths_path =
+      args.output + "/" +
+      (sharded ? diffbot_experiments::shardPathsFileName(args.shard_index, args.shard_count) : "paths.csv");
+  std::ofstream csv(csv_path + temporary);
   if (ec || !csv)
   {
-    return fail(kExitFailure, "cannot write '" + csv_path + "'");
+    return fail(kExitFailure, "cannot write '" + csv_path + temporary + "'");
   }
   std::ofstream paths;
   if (args.paths)
   {
-    paths.open(args.output + "/paths.csv");
+    paths.open(paths_path + temporary);
     paths << diffbot_experiments::kSweepPathsHeader << "\n";
   }
 
   const unsigned threads = args.threads != 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
   const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<std::vector<BatchResult>> results;
+  std::vector<std::vector<BatchResult>> results(sets.size());
+  std::vector<size_t> first_run(sets.size(), 0);  // of gain set k, results[k][i] is runs[first_run[k] + i]
   {
-    ProgressBar bar(total, isatty(STDERR_FILENO) != 0);
+    ProgressBar bar(count, isatty(STDERR_FILENO) != 0);
+    size_t before = 0;
     for (size_t k = 0; k < sets.size(); ++k)
     {
-      const size_t before = k * runs.size();
-      results.push_back(diffbot_experiments::runBatch(configs[k], runs, threads,
-                                                  [&bar, before](size_t done) { bar.finished = before + done; }));
+      const size_t set_begin = k * runs.size();
+      const size_t lo = std::max(range.begin, set_begin);
+      const size_t hi = std::min(range.end, set_begin + runs.size());
+      if (lo >= hi)
+      {
+        continue;
+      }
+      first_run[k] = lo - set_begin;
+      const std::vector<BatchRun> part(runs.begin() + static_cast<std::ptrdiff_t>(lo - set_begin),
+                                       runs.begin() + static_cast<std::ptrdiff_t>(hi - set_begin));
+      results[k] = diffbot_experiments::runBatch(configs[k], part, threads,
+                                                 [&bar, before](size_t done) { bar.finished = before + done; });
+      before += hi - lo;
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
+  if (sharded)
+  {
+    csv << diffbot_experiments::formatShardHeader(shard) << "\n";
+  }
   csv << diffbot_experiments::sweepCsvHeader() << "\n";
   size_t reached = 0;
   double simulated = 0.0;
   for (size_t k = 0; k < sets.size(); ++k)
   {
-    for (size_t i = 0; i < runs.size(); ++i)
+    for (size_t i = 0; i < results[k].size(); ++i)
     {
       const BatchResult& result = results[k][i];
+      const BatchRun& run = runs[first_run[k] + i];
       if (!result.error.empty())
       {
         return fail(kExitFailure, result.error);
       }
-      csv << diffbot_experiments::formatSweepRow(sets[k], runs[i], result) << "\n";
+      csv << diffbot_experiments::formatSweepRow(sets[k], run, result) << "\n";
       if (args.paths)
       {
-        paths << diffbot_experiments::formatSweepPath(sets[k], runs[i], result);
+        paths << diffbot_experiments::formatSweepPath(sets[k], run, result);
       }
       reached += result.summary.reached ? 1 : 0;
       simulated += result.simulated_time;
@@ -337,29 +578,26 @@ int main(int argc, char** argv)
   {
     return fail(kExitFailure, "writing to '" + args.output + "' failed");
   }
-  std::printf("sweep: %zu runs (%zu gain set%s), %zu reached, %zu not; %.1f robot-seconds simulated in %.3f s wall "
-              "on %u threads: %.0f runs/s, %.0f robot-s/s (%.0f per thread); %s\n",
-              total, sets.size(), sets.size() == 1 ? "" : "s", reached, total - reached, simulated, wall, threads,
-              total / wall, simulated / wall, simulated / wall / threads, csv_path.c_str());
-  std::fflush(stdout);
-
-  if (args.png)
+  if (sharded)
   {
-    const std::string script = diffbot_msgs::findScript(kPlotScript, ros::package::getPath("diffbot_experiments"));
-    if (script.empty())
+    std::filesystem::rename(csv_path + temporary, csv_path, ec);
+    if (!ec && args.paths)
     {
-      return fail(kExitFailure, std::string("cannot find ") + kPlotScript + " (source the workspace, or --no-png)");
+      std::filesystem::rename(paths_path + temporary, paths_path, ec);
     }
-    std::vector<std::string> plot_args{ args.output };
-    if (!args.mark.empty())
+    if (ec)
     {
-      plot_args.insert(plot_args.end(), { "--mark", args.mark });
-    }
-    const int status = diffbot_msgs::runPythonScript(script, plot_args);
-    if (status != 0)
-    {
-      return fail(kExitFailure, "the plot script failed (status " + std::to_string(status) + ")");
+      return fail(kExitFailure, "cannot write '" + csv_path + "': " + ec.message());
     }
   }
-  return 0;
+  const std::string part = sharded ? "shard " + std::to_string(args.shard_index) + "/" +
+                                         std::to_string(args.shard_count) + " (runs " + std::to_string(range.begin) +
+                                         "-" + std::to_string(range.end) + " of " + std::to_string(total) + "): "
+                                   : "";
+  std::printf("sweep: %s%zu runs (%zu gain set%s), %zu reached, %zu not; %.1f robot-seconds simulated in %.3f s wall "
+              "on %u threads: %.0f runs/s, %.0f robot-s/s (%.0f per thread); %s\n",
+              part.c_str(), count, sets.size(), sets.size() == 1 ? "" : "s", reached, count - reached, simulated, wall,
+              threads, count / wall, simulated / wall, simulated / wall / threads, csv_path.c_str());
+  std::fflush(stdout);
+  return args.png && !sharded ? drawMaps(args.output, args.mark) : 0;
 }

@@ -481,6 +481,335 @@ TEST(SweepTool, badInputFailsWithOneLine)
   EXPECT_NE(too_many_paths.err.find("--paths: 5000 runs, more than 1000"), std::string::npos) << too_many_paths.err;
 }
 
+
+// ---- shards: sweep --shard K/N and sweep merge ----------------------------------------------------
+
+TEST(SweepShard, theShardsAreContiguousBlocksThatCoverEveryRunOnce)
+{
+  EXPECT_EQ(shardRange(1, 3, 48).begin, 0u);
+  EXPECT_EQ(shardRange(1, 3, 48).end, 16u);
+  EXPECT_EQ(shardRange(3, 3, 48).begin, 32u);
+  EXPECT_EQ(shardRange(3, 3, 48).end, 48u);
+  for (const size_t total : { 0u, 1u, 2u, 7u, 48u, 5000u })
+  {
+    for (const size_t count : { 1u, 2u, 3u, 7u, 60u })
+    {
+      SCOPED_TRACE(std::to_string(count) + " shards of " + std::to_string(total) + " runs");
+      size_t next = 0;
+      for (size_t k = 1; k <= count; ++k)
+      {
+        const RunRange range = shardRange(k, count, total);
+        EXPECT_EQ(range.begin, next) << "shard " << k;
+        EXPECT_GE(range.end, range.begin);
+        EXPECT_LE(range.end - range.begin, total / count + 1) << "even to one run";
+        next = range.end;
+      }
+      EXPECT_EQ(next, total);
+    }
+  }
+  // More shards than runs: some are empty, none holds two runs.
+  EXPECT_EQ(shardRange(1, 4, 2).end - shardRange(1, 4, 2).begin, 0u);
+  EXPECT_EQ(shardRange(4, 4, 2).end - shardRange(4, 4, 2).begin, 1u);
+}
+
+TEST(SweepShard, theShardArgumentIsKOfNCountedFromOne)
+{
+  size_t k = 0;
+  size_t n = 0;
+  ASSERT_EQ(parseShardArg("2/3", k, n), "");
+  EXPECT_EQ(k, 2u);
+  EXPECT_EQ(n, 3u);
+  ASSERT_EQ(parseShardArg("1/1", k, n), "");
+  EXPECT_EQ(k, 1u);
+  for (const char* bad : { "0/3", "4/3", "3", "/3", "2/", "a/3", "2/0", "-1/3", "+1/3", " 2/3", "2/3x", "2/3/4",
+                           "1/99999999" })
+  {
+    k = 7;
+    const std::string error = parseShardArg(bad, k, n);
+    EXPECT_NE(error.find(std::string("--shard '") + bad + "'"), std::string::npos) << error;
+    EXPECT_NE(error.find("K counts from 1"), std::string::npos) << error;
+    EXPECT_EQ(k, 7u) << bad << ": unchanged on error";
+  }
+}
+
+TEST(SweepShard, theHeaderReadsBackAndNothingElseReadsAsOne)
+{
+  const ShardHeader header{ 2, 3, 16, 32, 48, true, "0123456789abcdef" };
+  const std::string line = formatShardHeader(header);
+  EXPECT_EQ(line, "# diffbot_experiments sweep shard 2/3 runs 16-32 of 48 paths 1 fingerprint 0123456789abcdef");
+  ShardHeader back;
+  ASSERT_EQ(parseShardHeader(line, back), "");
+  EXPECT_EQ(back.index, 2u);
+  EXPECT_EQ(back.count, 3u);
+  EXPECT_EQ(back.begin, 16u);
+  EXPECT_EQ(back.end, 32u);
+  EXPECT_EQ(back.total, 48u);
+  EXPECT_TRUE(back.paths);
+  EXPECT_EQ(back.fingerprint, "0123456789abcdef");
+  const auto replaced = [&line](const std::string& from, const std::string& to) {
+    std::string text = line;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  for (const std::string& bad : { sweepCsvHeader(), std::string(), replaced("2/3", "4/3"), replaced("16-32", "16-33"),
+                                  replaced("paths 1", "paths 2"), replaced("0123456789abcdef", "0123456789ABCDEF"),
+                                  replaced("0123456789abcdef", "0123"), replaced(" of 48", " of 048"),
+                                  replaced(" runs", "  runs"), line + " x" })
+  {
+    ShardHeader untouched;
+    const std::string error = parseShardHeader(bad, untouched);
+    EXPECT_FALSE(error.empty()) << bad;
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    EXPECT_EQ(untouched.count, 0u) << bad;
+  }
+  ShardHeader range;
+  EXPECT_NE(parseShardHeader(replaced("16-32", "0-16"), range).find("shard 2/3 of 48 runs must hold runs 16-32, not 0-16"),
+            std::string::npos);
+}
+
+TEST(SweepShard, theFingerprintIsOfTheRunsTheGainsAndTheConfiguration)
+{
+  SweepSpec spec;
+  ASSERT_EQ(parseSweepSpec(kGrid, spec), "");
+  const std::vector<BatchRun> runs = spec.runs();
+  const std::vector<GainSet> sets = spec.gainSetsOr({});
+  const std::vector<std::string> config{ "control_rate: 50.0\n", "wheel_radius: 0.05\n" };
+  const std::string fingerprint = sweepFingerprint(runs, sets, config);
+  EXPECT_EQ(fingerprint.size(), 16u);
+  EXPECT_EQ(fingerprint.find_first_not_of("0123456789abcdef"), std::string::npos) << fingerprint;
+  EXPECT_EQ(sweepFingerprint(runs, sets, config), fingerprint) << "the same sweep, the same fingerprint";
+  std::vector<BatchRun> moved = runs;
+  moved[5].start.x = std::nextafter(moved[5].start.x, 1.0);
+  EXPECT_NE(sweepFingerprint(moved, sets, config), fingerprint) << "a start one ulp off";
+  std::vector<BatchRun> longer = runs;
+  longer.back().time_limit += 1.0;
+  EXPECT_NE(sweepFingerprint(longer, sets, config), fingerprint) << "a time limit";
+  std::vector<GainSet> gains = sets;
+  gains[1].gains.k3 = 2.5;
+  EXPECT_NE(sweepFingerprint(runs, gains, config), fingerprint) << "a gain";
+  EXPECT_NE(sweepFingerprint(runs, sets, { config[0], "wheel_radius: 0.06\n" }), fingerprint) << "the robot";
+  EXPECT_NE(sweepFingerprint(runs, sets, { config[0] + config[1], "" }), fingerprint) << "where the files split";
+  std::vector<BatchRun> with_paths = runs;
+  with_paths[0].keep_path = true;
+  EXPECT_EQ(sweepFingerprint(with_paths, sets, config), fingerprint) << "not of --paths";
+}
+
+TEST(SweepShard, shardFileNamesAreKOfN)
+{
+  EXPECT_EQ(shardFileName(2, 3), "shard_2_of_3.csv");
+  EXPECT_EQ(shardPathsFileName(2, 3), "shard_2_of_3_paths.csv");
+  EXPECT_TRUE(isShardFileName(shardFileName(12, 100)));
+  for (const std::string& other : { shardPathsFileName(2, 3), shardFileName(2, 3) + ".tmp", std::string("sweep.csv"),
+                                    std::string("shard_0_of_3.csv"), std::string("shard_2_of_3.csv~") })
+  {
+    EXPECT_FALSE(isShardFileName(other)) << other;
+  }
+}
+
+/// A shard file of a made-up sweep of `total` runs in `count` shards: rows "<set>,run<i>,...,<reached>".
+ShardFile fakeShard(size_t index, size_t count, size_t total, const std::string& fingerprint = "00000000000000aa")
+{
+  const RunRange range = shardRange(index, count, total);
+  ShardFile shard;
+  shard.source = "dir/" + shardFileName(index, count);
+  shard.text = formatShardHeader({ index, count, range.begin, range.end, total, false, fingerprint }) + "\n" +
+               sweepCsvHeader() + "\n";
+  const auto columns = static_cast<size_t>(std::count(sweepCsvHeader().begin(), sweepCsvHeader().end(), ',') + 1);
+  for (size_t i = range.begin; i < range.end; ++i)
+  {
+    std::string row = (i < total / 2 ? "fast" : "slow") + std::string(",") + std::to_string(i);
+    for (size_t c = 2; c < columns; ++c)
+    {
+      row += c == 11 ? (i % 3 == 0 ? ",1" : ",0") : ",7";  // column 11: reached
+    }
+    shard.text += row + "\n";
+  }
+  return shard;
+}
+
+/// The whole sweep.csv the fake shards of a sweep of `total` runs make.
+std::string fakeSweepCsv(size_t total)
+{
+  std::string csv = sweepCsvHeader() + "\n";
+  for (size_t k = 1; k <= 3; ++k)
+  {
+    const std::string text = fakeShard(k, 3, total).text;
+    csv += text.substr(text.find('\n', text.find('\n') + 1) + 1);
+  }
+  return csv;
+}
+
+TEST(SweepShard, mergeJoinsTheShardsInTheirOrderWhateverTheOrderGiven)
+{
+  const std::string header = sweepCsvHeader();
+  ASSERT_EQ(std::count(header.begin(), header.begin() + static_cast<std::ptrdiff_t>(header.find(",reached,")), ','), 10)
+      << "fakeShard puts 'reached' in column 11";
+  MergedSweep merged;
+  ASSERT_EQ(mergeShards({ fakeShard(3, 3, 10), fakeShard(1, 3, 10), fakeShard(2, 3, 10) }, merged), "");
+  EXPECT_EQ(merged.csv, fakeSweepCsv(10));
+  EXPECT_EQ(merged.runs, 10u);
+  EXPECT_EQ(merged.shards, 3u);
+  EXPECT_EQ(merged.gain_sets, 2u);
+  EXPECT_EQ(merged.reached, 4u) << "runs 0, 3, 6, 9";
+  EXPECT_EQ(merged.paths, "") << "no paths kept";
+  // More shards than runs: the empty ones merge too.
+  MergedSweep few;
+  ASSERT_EQ(mergeShards({ fakeShard(1, 3, 2), fakeShard(2, 3, 2), fakeShard(3, 3, 2) }, few), "");
+  EXPECT_EQ(few.csv, fakeSweepCsv(2));
+  EXPECT_EQ(few.runs, 2u);
+}
+
+TEST(SweepShard, mergeRefusesAMissingDuplicatedForeignOrCutShardWithOneLine)
+{
+  const auto refusal = [](const std::vector<ShardFile>& shards) {
+    MergedSweep merged;
+    merged.runs = 99;
+    const std::string error = mergeShards(shards, merged);
+    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    EXPECT_EQ(merged.runs, 99u) << "untouched on error";
+    return error;
+  };
+  EXPECT_EQ(refusal({ fakeShard(1, 3, 10), fakeShard(3, 3, 10) }), "shard 2/3 missing: 2 of 3 shards given");
+  EXPECT_EQ(refusal({ fakeShard(2, 4, 10) }), "shards 1/4, 3/4, 4/4 missing: 1 of 4 shards given");
+  ShardFile copy = fakeShard(2, 3, 10);
+  copy.source = "other/shard_2_of_3.csv";
+  EXPECT_EQ(refusal({ fakeShard(1, 3, 10), fakeShard(2, 3, 10), copy, fakeShard(3, 3, 10) }),
+            "shard 2/3 twice: dir/shard_2_of_3.csv and other/shard_2_of_3.csv");
+  EXPECT_NE(refusal({ fakeShard(1, 3, 10), fakeShard(2, 3, 10, "00000000000000bb"), fakeShard(3, 3, 10) })
+                .find("are shards of different sweeps (fingerprint 00000000000000bb vs 00000000000000aa)"),
+            std::string::npos);
+  EXPECT_NE(refusal({ fakeShard(1, 3, 10), fakeShard(2, 3, 12), fakeShard(3, 3, 10) }).find("different sweeps"),
+            std::string::npos);
+  EXPECT_NE(refusal({ fakeShard(1, 2, 10), fakeShard(2, 3, 10) }).find("different numbers of shards"),
+            std::string::npos);
+  ShardFile cut = fakeShard(2, 3, 10);
+  cut.text.resize(cut.text.size() - 5);
+  EXPECT_NE(refusal({ fakeShard(1, 3, 10), cut, fakeShard(3, 3, 10) }).find("dir/shard_2_of_3.csv: shard 2/3 has 2 whole rows, its header says 3"),
+            std::string::npos);
+  ShardFile plain = fakeShard(2, 3, 10);
+  plain.text = plain.text.substr(plain.text.find('\n') + 1);  // a sweep.csv, no shard header
+  EXPECT_NE(refusal({ plain }).find("not a shard file"), std::string::npos);
+  ShardFile no_columns = fakeShard(1, 1, 0);
+  no_columns.text = no_columns.text.substr(0, no_columns.text.find('\n') + 1) + "a,b\n";
+  EXPECT_NE(refusal({ no_columns }).find("not the sweep CSV header"), std::string::npos);
+  EXPECT_EQ(refusal({}), "no shards to merge");
+}
+
+TEST(SweepShard, mergeJoinsThePathsOfShardsThatKeptThem)
+{
+  const auto withPaths = [](size_t index, const std::string& rows) {
+    ShardFile shard = fakeShard(index, 2, 4);
+    shard.text.replace(shard.text.find("paths 0"), 7, "paths 1");
+    shard.paths = std::string(kSweepPathsHeader) + "\n" + rows;
+    return shard;
+  };
+  MergedSweep merged;
+  ASSERT_EQ(mergeShards({ withPaths(2, "slow,3,0,1,2,3,4,5\n"), withPaths(1, "fast,0,0,1,2,3,4,5\n") }, merged), "");
+  EXPECT_EQ(merged.paths, std::string(kSweepPathsHeader) + "\nfast,0,0,1,2,3,4,5\nslow,3,0,1,2,3,4,5\n");
+  ShardFile lost = withPaths(2, "");
+  lost.paths.clear();
+  EXPECT_NE(mergeShards({ withPaths(1, ""), lost }, merged).find("kept paths, but its _paths.csv is missing"),
+            std::string::npos);
+  EXPECT_NE(mergeShards({ withPaths(1, ""), fakeShard(2, 2, 4) }, merged)
+                .find("dir/shard_1_of_2.csv kept paths (--paths), dir/shard_2_of_2.csv did not"),
+            std::string::npos);
+}
+
+/// GNU parallel's version line, or a failure: the project installs it (tools/debian-packages.txt).
+::testing::AssertionResult gnuParallelInstalled(const std::string& dir)
+{
+  const ToolRun version = runTool("parallel --version", dir);
+  if (version.exit_code != 0 || version.out.find("GNU parallel") == std::string::npos)
+  {
+    return ::testing::AssertionFailure() << "GNU parallel is not installed (Debian package 'parallel', listed in "
+                                            "tools/debian-packages.txt; moreutils' parallel is another tool): "
+                                         << version.out << version.err;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(SweepShardTool, threeShardsThroughGnuParallelMergeIntoTheSingleRunsBytes)
+{
+  TempDir dir("sweep_shards");
+  ASSERT_FALSE(dir.path().empty());
+  ASSERT_TRUE(gnuParallelInstalled(dir.path()));
+  const std::string grid = dir.path() + "/grid.yaml";
+  std::ofstream(grid) << withLine("x", "x: {min: -0.2, max: 0.2, count: 3}");  // 48 runs, 2 gain sets
+  const std::string whole = dir.path() + "/whole";
+  const ToolRun single =
+      runTool(sweepCommand("--grid '" + grid + "' --paths --no-png --threads 2 --output '" + whole + "'"), dir.path());
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+
+  // The three shards, as a user runs them: GNU parallel starts the sweep once per K (one thread each).
+  const std::string shards = dir.path() + "/shards";
+  const ToolRun parallel = runTool("parallel --will-cite --halt now,fail=1 " +
+                                       sweepCommand("--grid '" + grid + "' --paths --threads 1 --output '" + shards +
+                                                    "' --shard {}/3") +
+                                       " ::: 1 2 3",
+                                   dir.path());
+  ASSERT_EQ(parallel.exit_code, 0) << parallel.out << parallel.err;
+  EXPECT_EQ(lineCount(parallel.out), 3u) << "one closing line per shard: " << parallel.out;
+  EXPECT_NE(parallel.out.find("sweep: shard 2/3 (runs 16-32 of 48): 16 runs (2 gain sets)"), std::string::npos)
+      << parallel.out;
+  const std::string first_line = diffbot_testing::readFile(shards + "/shard_1_of_3.csv");
+  EXPECT_EQ(first_line.rfind("# diffbot_experiments sweep shard 1/3 runs 0-16 of 48 paths 1 fingerprint ", 0), 0u)
+      << first_line.substr(0, first_line.find('\n'));
+  EXPECT_FALSE(std::filesystem::exists(shards + "/fast_time_to_reach.png")) << "a shard draws no maps";
+
+  const std::string merged = dir.path() + "/merged";
+  const ToolRun merge = runTool(std::string(SWEEP_EXE) + " merge --output '" + merged + "' '" + shards + "'", dir.path());
+  ASSERT_EQ(merge.exit_code, 0) << merge.err;
+  EXPECT_EQ(merge.out.rfind("sweep merge: 3 shards, 48 runs (2 gain sets), ", 0), 0u) << merge.out;
+  EXPECT_EQ(lineCount(merge.out), 1u) << merge.out;
+  const std::string expected = diffbot_testing::readFile(whole + "/sweep.csv");
+  ASSERT_EQ(lineCount(expected), 49u);
+  EXPECT_TRUE(diffbot_testing::readFile(merged + "/sweep.csv") == expected) << "sweep.csv not byte-identical";
+  const std::string expected_paths = diffbot_testing::readFile(whole + "/paths.csv");
+  ASSERT_GT(lineCount(expected_paths), 48u);
+  EXPECT_TRUE(diffbot_testing::readFile(merged + "/paths.csv") == expected_paths) << "paths.csv not byte-identical";
+  EXPECT_EQ(diffbot_testing::readFile(merged + "/slow_time_to_reach.png").substr(1, 3), "PNG") << merge.err;
+
+  // Refused with one line and exit 1: a missing shard, a duplicated one, one of another grid.
+  const auto refused = [&dir](const std::string& inputs, const std::string& words) {
+    const ToolRun run =
+        runTool(std::string(SWEEP_EXE) + " merge --no-png --output '" + dir.path() + "/refused' " + inputs, dir.path());
+    EXPECT_EQ(run.exit_code, 1) << inputs;
+    EXPECT_EQ(lineCount(run.err), 1u) << run.err;
+    EXPECT_NE(run.err.find(words), std::string::npos) << run.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() + "/refused/sweep.csv"));
+  };
+  const auto shard = [&shards](int k) { return "'" + shards + "/shard_" + std::to_string(k) + "_of_3.csv' "; };
+  refused(shard(1) + shard(3), "sweep: merge: shard 2/3 missing: 2 of 3 shards given");
+  const std::string copy = dir.path() + "/copy";
+  std::filesystem::create_directories(copy);
+  std::filesystem::copy_file(shards + "/shard_2_of_3.csv", copy + "/shard_2_of_3.csv");
+  refused("'" + shards + "' '" + copy + "'", "sweep: merge: shard 2/3 twice: ");
+  const std::string other_grid = dir.path() + "/other.yaml";
+  std::ofstream(other_grid) << withLine("x", "x: {min: -0.2, max: 0.25, count: 3}");
+  const std::string other = dir.path() + "/other";
+  ASSERT_EQ(runTool(sweepCommand("--grid '" + other_grid + "' --paths --output '" + other + "' --shard 2/3"), dir.path())
+                .exit_code,
+            0);
+  refused(shard(1) + "'" + other + "/shard_2_of_3.csv' " + shard(3), "are shards of different sweeps");
+  refused("'" + dir.path() + "'", "holds no shard file");
+}
+
+TEST(SweepShardTool, aBadShardOrMergeCommandLineExitsWithTwo)
+{
+  TempDir dir("sweep_shard_usage");
+  const std::string grid = std::string(" --grid '") + DIFFBOT_DEFAULT_GRID_PATH + "' --no-png --output '" + dir.path() + "'";
+  for (const std::string& bad : { sweepCommand(grid + " --shard 0/3"), sweepCommand(grid + " --shard 4/3"),
+                                  sweepCommand(grid + " --shard 3"), sweepCommand(grid + " --shard 1/2 --mark x.yaml"),
+                                  std::string(SWEEP_EXE) + " merge", std::string(SWEEP_EXE) + " merge --output",
+                                  std::string(SWEEP_EXE) + " merge --threads 2 '" + dir.path() + "'" })
+  {
+    const ToolRun run = runTool(bad, dir.path());
+    EXPECT_EQ(run.exit_code, 2) << bad << "\n" << run.err;
+    EXPECT_NE(run.err.find("usage: sweep"), std::string::npos) << run.err;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(std::filesystem::path(dir.path()) / "tool_stdout.txt"));
+}
+
 }  // namespace
 }  // namespace diffbot_experiments
 
