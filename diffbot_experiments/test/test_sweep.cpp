@@ -614,7 +614,8 @@ ShardFile fakeShard(size_t index, size_t count, size_t total, const std::string&
   shard.source = "dir/" + shardFileName(index, count);
   shard.text = formatShardHeader({ index, count, range.begin, range.end, total, false, fingerprint }) + "\n" +
                sweepCsvHeader() + "\n";
-  const auto columns = static_cast<size_t>(std::count(sweepCsvHeader().begin(), sweepCsvHeader().end(), ',') + 1);
+  const std::string header = sweepCsvHeader();
+  const auto columns = static_cast<size_t>(std::count(header.begin(), header.end(), ',') + 1);
   for (size_t i = range.begin; i < range.end; ++i)
   {
     std::string row = (i < total / 2 ? "fast" : "slow") + std::string(",") + std::to_string(i);
@@ -782,7 +783,10 @@ TEST(SweepShardTool, threeShardsThroughGnuParallelMergeIntoTheSingleRunsBytes)
   refused(shard(1) + shard(3), "sweep: merge: shard 2/3 missing: 2 of 3 shards given");
   const std::string copy = dir.path() + "/copy";
   std::filesystem::create_directories(copy);
-  std::filesystem::copy_file(shards + "/shard_2_of_3.csv", copy + "/shard_2_of_3.csv");
+  for (const char* file : { "/shard_2_of_3.csv", "/shard_2_of_3_paths.csv" })
+  {
+    std::filesystem::copy_file(shards + file, copy + file);
+  }
   refused("'" + shards + "' '" + copy + "'", "sweep: merge: shard 2/3 twice: ");
   const std::string other_grid = dir.path() + "/other.yaml";
   std::ofstream(other_grid) << withLine("x", "x: {min: -0.2, max: 0.25, count: 3}");
