@@ -80,10 +80,12 @@ struct Args
   bool png = true;
   std::size_t shard_index = 0;  ///< K of --shard K/N (1-based); 0: the whole sweep
   std::size_t shard_count = 0;  ///< N of --shard K/N
+  std::vector<std::string> inputs;  ///< sweep merge: the shard folders (or shard files)
 };
 
-/// Parses the arguments; returns an error line, or empty. `help` is set for -h/--help.
-std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& help)
+/// Parses the arguments of a sweep, or with `merge` those after "merge" (--output, --no-png, --mark
+/// and the shard folders); returns an error line, or empty. `help` is set for -h/--help.
+std::string parseArgs(const std::vector<std::string>& args, bool merge, Args& out, bool& help)
 {
   for (size_t i = 0; i < args.size(); ++i)
   {
@@ -92,6 +94,15 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
     {
       help = true;
       return "";
+    }
+    if (merge && a.rfind('-', 0) != 0)
+    {
+      out.inputs.push_back(a);
+      continue;
+    }
+    if (merge && a != "--output" && a != "--no-png" && a != "--mark")
+    {
+      return "merge: unknown argument '" + a + "'";
     }
     if (a == "--paths")
     {
@@ -149,6 +160,10 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
     }
     out.threads = static_cast<unsigned>(threads);
   }
+  if (merge)
+  {
+    return out.inputs.empty() ? "merge: give the folders of the shards" : "";
+  }
   if (out.grid.empty() == out.scenario.empty())
   {
     return "give one of --grid or --scenario";
@@ -158,49 +173,6 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
     return "--mark is for the maps, which sweep merge draws: give it there, not with --shard";
   }
   return "";
-}
-
-/// The arguments of `sweep merge`.
-struct MergeArgs
-{
-  std::string output = "sweep";
-  std::string mark;
-  bool png = true;
-  std::vector<std::string> inputs;  ///< the shard folders (or shard files)
-};
-
-/// Parses the arguments after "merge"; returns an error line, or empty. `help` is set for -h/--help.
-std::string parseMergeArgs(const std::vector<std::string>& args, MergeArgs& out, bool& help)
-{
-  for (size_t i = 0; i < args.size(); ++i)
-  {
-    const std::string& a = args[i];
-    if (a == "-h" || a == "--help")
-    {
-      help = true;
-      return "";
-    }
-    if (a == "--no-png")
-    {
-      out.png = false;
-      continue;
-    }
-    if (a == "--output" || a == "--mark")
-    {
-      if (i + 1 >= args.size())
-      {
-        return "merge: " + a + " needs a value";
-      }
-      (a == "--output" ? out.output : out.mark) = args[++i];
-      continue;
-    }
-    if (a.rfind("-", 0) == 0)
-    {
-      return "merge: unknown argument '" + a + "'";
-    }
-    out.inputs.push_back(a);
-  }
-  return out.inputs.empty() ? "merge: give the folders of the shards" : "";
 }
 
 /// Draws "[#####.....]  45 % 4500/10000 runs" on the terminal while the batch runs.
@@ -314,21 +286,8 @@ bool writeWhole(const std::string& path, const std::string& text)
 }
 
 /// sweep merge: reads the shard files of the folders, merges them, writes sweep.csv (paths.csv), the maps.
-int mergeMain(const std::vector<std::string>& argv)
+int mergeMain(const Args& args)
 {
-  MergeArgs args;
-  bool help = false;
-  const std::string usage_error = parseMergeArgs(argv, args, help);
-  if (help)
-  {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (!usage_error.empty())
-  {
-    std::cerr << "sweep: " << usage_error << "\n" << kUsage;
-    return kExitUsage;
-  }
   std::vector<std::string> files;
   for (const std::string& input : args.inputs)
   {
@@ -402,13 +361,11 @@ int mergeMain(const std::vector<std::string>& argv)
 
 int main(int argc, char** argv)
 {
-  if (argc > 1 && std::string(argv[1]) == "merge")
-  {
-    return mergeMain(std::vector<std::string>(argv + 2, argv + argc));
-  }
+  const bool merge = argc > 1 && std::string(argv[1]) == "merge";
   Args args;
   bool help = false;
-  const std::string usage_error = parseArgs(std::vector<std::string>(argv + 1, argv + argc), args, help);
+  const std::string usage_error =
+      parseArgs(std::vector<std::string>(argv + (merge ? 2 : 1), argv + argc), merge, args, help);
   if (help)
   {
     std::cout << kUsage;
@@ -418,6 +375,10 @@ int main(int argc, char** argv)
   {
     std::cerr << "sweep: " << usage_error << "\n" << kUsage;
     return kExitUsage;
+  }
+  if (merge)
+  {
+    return mergeMain(args);
   }
   if (args.controller.empty())
   {
