@@ -118,6 +118,7 @@ if(CATKIN_ENABLE_TESTING)
     DIFFBOT_CONTROLLER_YAML_PATH="${batch_controller_yaml}")
 
   # The sweep: the grid file, its runs, the paper points on the shipped grid, the tool end to end.
+  # Also its shards: sweep --shard K/N through GNU parallel (`parallel` on PATH, or the test fails), sweep merge.
   catkin_add_gtest(sweep_test test/test_sweep.cpp)
   target_link_libraries(sweep_test ${PROJECT_NAME}_batch)
   add_dependencies(sweep_test sweep)
