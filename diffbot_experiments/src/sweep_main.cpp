@@ -328,8 +328,9 @@ int mergeMain(const Args& args)
     }
     // Its paths file beside it, when there (mergeShards() checks it against the header).
     const std::string paths_file = file.substr(0, file.size() - std::string(".csv").size()) + "_paths.csv";
-    error = std::filesystem::exists(paths_file) ? diffbot_experiments::yaml_fields::readTextFile(paths_file, shard.paths)
-                                                : "";
+    error = std::filesystem::exists(paths_file)
+                ? diffbot_experiments::yaml_fields::readTextFile(paths_file, shard.paths)
+                : "";
     if (!error.empty())
     {
       return fail(kExitFailure, "merge: " + error);
@@ -465,7 +466,8 @@ int main(int argc, char** argv)
   std::error_code ec;
   std::filesystem::create_directories(args.output, ec);
   const std::string csv_path =
-      args.output + "/" + (sharded ? diffbot_experiments::shardFileName(args.shard_index, args.shard_count) : "sweep.csv");
+      args.output + "/" +
+      (sharded ? diffbot_experiments::shardFileName(args.shard_index, args.shard_count) : "sweep.csv");
   const std::string paths_path =
       args.output + "/" +
       (sharded ? diffbot_experiments::shardPathsFileName(args.shard_index, args.shard_count) : "paths.csv");

@@ -563,8 +563,7 @@ TEST(SweepShard, theHeaderReadsBackAndNothingElseReadsAsOne)
     EXPECT_EQ(untouched.count, 0u) << bad;
   }
   ShardHeader range;
-  EXPECT_NE(parseShardHeader(replaced("16-32", "0-16"), range).find("shard 2/3 of 48 runs must hold runs 16-32, not 0-16"),
-            std::string::npos);
+  EXPECT_EQ(parseShardHeader(replaced("16-32", "0-16"), range), "shard 2/3 of 48 runs must hold runs 16-32, not 0-16");
 }
 
 TEST(SweepShard, theFingerprintIsOfTheRunsTheGainsAndTheConfiguration)
@@ -685,8 +684,8 @@ TEST(SweepShard, mergeRefusesAMissingDuplicatedForeignOrCutShardWithOneLine)
             std::string::npos);
   ShardFile cut = fakeShard(2, 3, 10);
   cut.text.resize(cut.text.size() - 5);
-  EXPECT_NE(refusal({ fakeShard(1, 3, 10), cut, fakeShard(3, 3, 10) }).find("dir/shard_2_of_3.csv: shard 2/3 has 2 whole rows, its header says 3"),
-            std::string::npos);
+  EXPECT_EQ(refusal({ fakeShard(1, 3, 10), cut, fakeShard(3, 3, 10) }),
+            "dir/shard_2_of_3.csv: shard 2/3 has 2 whole rows, its header says 3 (cut short?)");
   ShardFile plain = fakeShard(2, 3, 10);
   plain.text = plain.text.substr(plain.text.find('\n') + 1);  // a sweep.csv, no shard header
   EXPECT_NE(refusal({ plain }).find("not a shard file"), std::string::npos);
@@ -758,7 +757,8 @@ TEST(SweepShardTool, threeShardsThroughGnuParallelMergeIntoTheSingleRunsBytes)
   EXPECT_FALSE(std::filesystem::exists(shards + "/fast_time_to_reach.png")) << "a shard draws no maps";
 
   const std::string merged = dir.path() + "/merged";
-  const ToolRun merge = runTool(std::string(SWEEP_EXE) + " merge --output '" + merged + "' '" + shards + "'", dir.path());
+  const ToolRun merge =
+      runTool(std::string(SWEEP_EXE) + " merge --output '" + merged + "' '" + shards + "'", dir.path());
   ASSERT_EQ(merge.exit_code, 0) << merge.err;
   EXPECT_EQ(merge.out.rfind("sweep merge: 3 shards, 48 runs (2 gain sets), ", 0), 0u) << merge.out;
   EXPECT_EQ(lineCount(merge.out), 1u) << merge.out;
@@ -791,9 +791,9 @@ TEST(SweepShardTool, threeShardsThroughGnuParallelMergeIntoTheSingleRunsBytes)
   const std::string other_grid = dir.path() + "/other.yaml";
   std::ofstream(other_grid) << withLine("x", "x: {min: -0.2, max: 0.25, count: 3}");
   const std::string other = dir.path() + "/other";
-  ASSERT_EQ(runTool(sweepCommand("--grid '" + other_grid + "' --paths --output '" + other + "' --shard 2/3"), dir.path())
-                .exit_code,
-            0);
+  const ToolRun other_run =
+      runTool(sweepCommand("--grid '" + other_grid + "' --paths --output '" + other + "' --shard 2/3"), dir.path());
+  ASSERT_EQ(other_run.exit_code, 0) << other_run.err;
   refused(shard(1) + "'" + other + "/shard_2_of_3.csv' " + shard(3), "are shards of different sweeps");
   refused("'" + dir.path() + "'", "holds no shard file");
 }
@@ -801,7 +801,8 @@ TEST(SweepShardTool, threeShardsThroughGnuParallelMergeIntoTheSingleRunsBytes)
 TEST(SweepShardTool, aBadShardOrMergeCommandLineExitsWithTwo)
 {
   TempDir dir("sweep_shard_usage");
-  const std::string grid = std::string(" --grid '") + DIFFBOT_DEFAULT_GRID_PATH + "' --no-png --output '" + dir.path() + "'";
+  const std::string grid =
+      std::string(" --grid '") + DIFFBOT_DEFAULT_GRID_PATH + "' --no-png --output '" + dir.path() + "'";
   for (const std::string& bad : { sweepCommand(grid + " --shard 0/3"), sweepCommand(grid + " --shard 4/3"),
                                   sweepCommand(grid + " --shard 3"), sweepCommand(grid + " --shard 1/2 --mark x.yaml"),
                                   std::string(SWEEP_EXE) + " merge", std::string(SWEEP_EXE) + " merge --output",
