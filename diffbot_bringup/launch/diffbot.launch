@@ -56,6 +56,11 @@
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="posture_controller"
           args="load diffbot_control/PostureControllerNodelet $(arg manager) --no-bond" output="screen"
           respawn="$(arg respawn_controller)" respawn_delay="0.5">
+      <!-- The loader only asks the manager to load the nodelet and then waits: on wall time, so it
+           does not subscribe /clock (with /use_sim_time true roscpp subscribes every node to it:
+           at full lockstep speed tens of thousands of messages a second that it never uses). The
+           loader hands its remappings on to the nodelet, where this one names nothing it uses. -->
+      <remap from="/use_sim_time" to="/diffbot_nodelet_loader_wall_time"/>
       <param name="output" value="$(arg output)"/>
       <param name="serve_move_base" value="$(arg serve_move_base)"/>
     </node>

@@ -33,10 +33,20 @@
     <!-- no bond: bondcpp's heartbeat timeouts run on ROS time (see sim.launch) -->
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="diffbot_sim"
           args="load diffbot_sim/SimNodelet fleet_manager --no-bond" output="screen" required="true">
+      <!-- The loader only asks the manager to load the nodelet and then waits: on wall time, so it
+           does not subscribe /clock (with /use_sim_time true roscpp subscribes every node to it:
+           at full lockstep speed tens of thousands of messages a second that it never uses). The
+           loader hands its remappings on to the nodelet, where this one names nothing it uses. -->
+      <remap from="/use_sim_time" to="/diffbot_nodelet_loader_wall_time"/>
       <param name="robots" value="$(arg robots)"/>
     </node>
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="posture_controller"
           args="load diffbot_control/PostureControllerNodelet fleet_manager --no-bond" output="screen" required="true">
+      <!-- The loader only asks the manager to load the nodelet and then waits: on wall time, so it
+           does not subscribe /clock (with /use_sim_time true roscpp subscribes every node to it:
+           at full lockstep speed tens of thousands of messages a second that it never uses). The
+           loader hands its remappings on to the nodelet, where this one names nothing it uses. -->
+      <remap from="/use_sim_time" to="/diffbot_nodelet_loader_wall_time"/>
       <param name="robots" value="$(arg robots)"/>
     </node>
 

@@ -41,6 +41,11 @@
          seconds are milliseconds of wall time, so a bond would break at random -->
     <node unless="$(eval manager == '')" pkg="nodelet" type="nodelet" name="diffbot_sim"
           args="load diffbot_sim/SimNodelet $(arg manager) --no-bond" output="screen" required="true">
+      <!-- The loader only asks the manager to load the nodelet and then waits: on wall time, so it
+           does not subscribe /clock (with /use_sim_time true roscpp subscribes every node to it:
+           at full lockstep speed tens of thousands of messages a second that it never uses). The
+           loader hands its remappings on to the nodelet, where this one names nothing it uses. -->
+      <remap from="/use_sim_time" to="/diffbot_nodelet_loader_wall_time"/>
       <param name="publish_clock" value="$(arg publish_clock)"/>
       <param name="base_frame" value="$(arg base_frame)"/>
       <param name="publish_tf" value="$(arg publish_tf)"/>
