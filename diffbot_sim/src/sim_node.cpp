@@ -151,21 +151,27 @@ ros::Time SimNode::simStamp() const
 void SimNode::publish()
 {
   const ros::Time stamp = simStamp();
+  // The odometry first: in lockstep the controllers wait for it, and every message published before
+  // it (a socket write each for a subscriber in another process) would stand on that path.
+  auto tf = boost::make_shared<tf2_msgs::TFMessage>();
+  tf->transforms.resize(publish_tf_ ? robots_.size() : 0);
+  for (std::size_t i = 0; i < robots_.size(); ++i)
+  {
+    robots_[i]->publishOdometry(stamp, publish_tf_ ? &tf->transforms[i] : nullptr);
+  }
   if (publish_clock_)
   {
     auto clock = boost::make_shared<rosgraph_msgs::Clock>();
     clock->clock = stamp;
     clock_pub_.publish(clock);
   }
-  auto tf = boost::make_shared<tf2_msgs::TFMessage>();
-  tf->transforms.resize(publish_tf_ ? robots_.size() : 0);
-  for (std::size_t i = 0; i < robots_.size(); ++i)
-  {
-    robots_[i]->publish(stamp, publish_tf_ ? &tf->transforms[i] : nullptr);
-  }
   if (publish_tf_)
   {
     tf_pub_.publish(tf);
+  }
+  for (const auto& robot : robots_)
+  {
+    robot->publishJointStates(stamp);
   }
 }
 

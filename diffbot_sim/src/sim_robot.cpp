@@ -242,7 +242,7 @@ bool SimRobot::hasCommander() const
   return wheel_cmd_sub_.getNumPublishers() > 0;
 }
 
-void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped* tf)
+void SimRobot::publishOdometry(const ros::Time& stamp, geometry_msgs::TransformStamped* tf)
 {
   const ModelState& s = simulator_.model().state();
   tf2::Quaternion rotation;
@@ -273,8 +273,12 @@ void SimRobot::publish(const ros::Time& stamp, geometry_msgs::TransformStamped* 
     odom->twist.covariance[i * (kCovarianceSide + 1)] = outputs_.twist_covariance_diagonal[i];
   }
   odom_pub_.publish(odom);
-
   odom_frequency_->tick();
+}
+
+void SimRobot::publishJointStates(const ros::Time& stamp)
+{
+  const ModelState& s = simulator_.model().state();
   if (joint_state_pub_.getNumSubscribers() == 0)
   {
     return;  // nobody listens (a fleet without robot_state_publisher): spare the allocations

@@ -54,7 +54,8 @@ struct RobotOutputs
  *        services reset and set_pose, and the publications odom and joint_states, all relative to
  *        the robot's node handle (its namespace).
  *
- * The owning SimNode drives it: advancePeriod(), then publish() with the shared stamp. Messages are
+ * The owning SimNode drives it: advancePeriod(), then publishOdometry() and publishJointStates()
+ * with the shared stamp. Messages are
  * published as shared pointers, so subscribers in the same process (nodelets) get them without a copy.
  */
 class SimRobot
@@ -75,12 +76,15 @@ public:
   void advancePeriod();
 
   /**
-   * \brief Publishes odom and joint_states stamped `stamp` and fills the robot's TF odom->base_link.
+   * \brief Publishes odom stamped `stamp` and fills the robot's TF odom->base_link.
    * \param stamp the simulated time of the current state [ROS time]
    * \param[out] tf the transform to broadcast (the node sends every robot's in one message); null
    *             when the node publishes no TF (~publish_tf false)
    */
-  void publish(const ros::Time& stamp, geometry_msgs::TransformStamped* tf);
+  void publishOdometry(const ros::Time& stamp, geometry_msgs::TransformStamped* tf);
+
+  /// \brief Publishes joint_states stamped `stamp` (nothing while nobody subscribes). \param stamp [ROS time]
+  void publishJointStates(const ros::Time& stamp);
 
   /**
    * \brief Lockstep: true when the robot need not be waited for at `tick`: a wheel_cmd stamped at
