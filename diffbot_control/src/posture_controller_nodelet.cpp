@@ -3,38 +3,77 @@
 
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include <atomic>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include "controller_group.h"
 
 namespace diffbot_control
 {
 
+/// Longest block of the controllers' thread in one wait for callbacks [s, wall]: how soon it sees
+/// the nodelet being unloaded.
+constexpr double kCallbackWait = 0.1;
+
 /**
  * \brief Nodelet "diffbot_control/PostureControllerNodelet": the controllers of
- *        posture_controller_node (one robot or ~robots of a fleet) on the manager's threads. A
+ *        posture_controller_node (one robot or ~robots of a fleet) on a thread of their own. A
  *        configuration error is logged in one FATAL line and shuts the manager down, as the node would exit.
+ *
+ * The callbacks (odometry, goals, the tick timer, the action servers, dynamic_reconfigure) run on
+ * the nodelet's own queue, served by one thread, as posture_controller_node's ros::spin() serves
+ * them: one at a time, in order. The manager's worker threads would take each callback through
+ * two hand-offs (its dispatch thread, then a worker) and one callback per hand-off; this thread is
+ * woken once by the odometry and drains every callback queued meanwhile (a fleet's odometry of
+ * one period in one wake-up). In lockstep that hand-off is on the critical path of every period.
  */
 class PostureControllerNodelet : public nodelet::Nodelet
 {
+public:
+  ~PostureControllerNodelet() override
+  {
+    stop_ = true;
+    if (thread_.joinable())
+    {
+      thread_.join();
+    }
+    controllers_.reset();  // unsubscribes before the queue goes
+  }
+
 private:
   void onInit() override
   {
+    ros::NodeHandle nh(getNodeHandle());
+    ros::NodeHandle private_nh(getPrivateNodeHandle());
+    nh.setCallbackQueue(&queue_);
+    private_nh.setCallbackQueue(&queue_);
     try
     {
-      controllers_ = std::make_unique<ControllerGroup>(getNodeHandle(), getPrivateNodeHandle());
+      controllers_ = std::make_unique<ControllerGroup>(nh, private_nh);
     }
     catch (const std::invalid_argument& e)
     {
       NODELET_FATAL("%s", e.what());
       ros::requestShutdown();
+      return;
     }
+    thread_ = std::thread([this] {
+      while (!stop_ && ros::ok())
+      {
+        queue_.callAvailable(ros::WallDuration(kCallbackWait));
+      }
+    });
   }
 
+  ros::CallbackQueue queue_;  ///< serves every callback of the controllers; outlives them
   std::unique_ptr<ControllerGroup> controllers_;
+  std::atomic<bool> stop_{ false };
+  std::thread thread_;
 };
 
 }  // namespace diffbot_control
