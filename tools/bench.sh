@@ -5,7 +5,7 @@
 #   nodelets in one manager (paced and lockstep), peak memory of each node, fleets of 1, 10 and 100
 #   robots (RTF, wall time per simulated second, CPU), a fleet of 100 sent to goals, the
 #   four-point experiment end to end, and the sweep's batch engine (runs and simulated
-#   robot-seconds per wall second, on 1 and 2 threads).
+#   robot-seconds per wall second, on 1 and 2 threads) and tune on the heavy robot (its wall time).
 #   tools/bench.sh            full run (a few minutes)
 #   tools/bench.sh --smoke    short windows: checks that every benchmark runs and the table is complete
 # Either way the script fails (exit 1, "bench: FAILED: ..." naming the row) when a measurement
@@ -215,6 +215,19 @@ sweep_row() {  # threads
 }
 sweep_row 2
 sweep_row 1
+# 8. tune: K1, K2, K3 for diffbot_description's heavy robot on the default grid (docs/TUNE.md) on
+#    2 threads, without the maps: the whole command's wall time (under 60 s) and the p95 time to
+#    reach of both gain sets. The smoke run gives the search a budget of 1 grid.
+tune_budget=24; [ $smoke = 1 ] && tune_budget=1
+start=$(date +%s%N)
+r=$(rosrun diffbot_experiments tune --config "$root/diffbot_description/config/robots/heavy.yaml" \
+      --grid "$root/diffbot_experiments/config/sweeps/default.yaml" --threads 2 --budget "$tune_budget" \
+      --no-png --output "$out/bench_tune" 2>"$out/bench_tune.err") || fail "tune: $(tail -1 "$out/bench_tune.err")"
+end=$(date +%s%N)
+echo "$r" | grep -q " 5000 of 5000 starts reached" || fail "tune: a start was not reached: $r"
+row "tune (heavy, default grid, 2 threads): wall time" "$(( (end - start) / 1000000 ))" ms
+row "tune (heavy, default grid): p95 to reach, tuned" "$(echo "$r" | sed -E 's/.*: p95 ([0-9.]+) s .*/\1/')" s
+row "tune (heavy, default grid): p95 to reach, shipped" "$(echo "$r" | sed -E 's/.*\(shipped ([0-9.]+) s,.*/\1/')" s
 rows=$(($(wc -l <"$csv") - 1))
 echo "bench: $rows rows"
-[ "$rows" -ge 64 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
+[ "$rows" -ge 67 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"

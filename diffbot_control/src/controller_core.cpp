@@ -360,4 +360,17 @@ std::optional<TickResult> ControllerCore::lockstepClockTick(int64_t now_ns)
   return keep(std::move(result));
 }
 
+int64_t ControllerCore::nextLockstepCheckNs(int64_t clock_ns) const
+{
+  const int64_t next_tick = grid_.next(clock_ns);
+  if (!have_odom_)
+  {
+    return next_tick;
+  }
+  // lockstepClockTick compares the age in seconds with odom_timeout: one tick before the first
+  // tick past odom_stamp + odom_timeout in nanoseconds, so that rounding can only make it early.
+  const int64_t timeout_ns = static_cast<int64_t>(params_.odom_timeout * kNsPerSecond);
+  return std::max(next_tick, grid_.next(odom_stamp_ns_ + timeout_ns) - grid_.period_ns);
+}
+
 }  // namespace diffbot_control

@@ -2,6 +2,8 @@
 
 #include <diffbot_msgs/param_reader.h>
 
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -18,8 +20,11 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
   }
   const ControllerParams params = readControllerParams(nh, private_nh);
   tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
-  // "/tf" through the node handle, so a launch file's remap of /tf applies (in a nodelet too).
-  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+  // "/tf" through the node handle, so a launch file's remap of /tf applies (in a nodelet too). On
+  // the controllers' own queue, not a thread of the listener's: the transforms come with the
+  // odometry (after it), and the thread that takes the odometry takes them in the same wake-up
+  // instead of waking a second thread for every message.
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh, false /* spin_thread */);
   if (fleet.empty())
   {
     controllers_.push_back(std::make_unique<PostureController>(nh, private_nh, params, tf_buffer_));
@@ -35,6 +40,12 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
              nh.resolveName(fleet.back()).c_str());
   }
   grid_.period_ns = params.controlPeriodNs();
+  lockstep_ = params.lockstep;
+  for (auto& controller : controllers_)
+  {
+    // A topic goal waits for the next tick; in lockstep the timer may be armed further ahead.
+    controller->setTickRequest([this] { scheduleNextTick(ros::Time::now()); });
+  }
   timer_ = ros::NodeHandle(nh).createTimer(ros::Duration(1.0 / params.control_rate), &ControllerGroup::timerCallback,
                                            this, true /* oneshot */, false /* autostart */);
   scheduleNextTick(ros::Time::now());
@@ -43,7 +54,15 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
 void ControllerGroup::scheduleNextTick(const ros::Time& clock)
 {
   const int64_t now_ns = static_cast<int64_t>(clock.toNSec());
-  const int64_t next_ns = grid_.next(now_ns);
+  int64_t next_ns = grid_.next(now_ns);
+  if (lockstep_)
+  {
+    next_ns = std::numeric_limits<int64_t>::max();
+    for (const auto& controller : controllers_)
+    {
+      next_ns = std::min(next_ns, controller->nextTimerTickNs(now_ns));
+    }
+  }
   ros::Duration delay;
   delay.fromNSec(next_ns - now_ns);
   timer_.stop();

@@ -22,9 +22,15 @@ namespace diffbot_control
  * diffbot_sim fleet) with its reconfigure server in `~<prefix><i>`. The keys (posture_controller.yaml and the
  * robot's wheel geometry) are read once, from the node's namespace, and shared by every controller.
  *
- * One timer serves every controller: it fires at each multiple of 1 / control_rate of ROS time, so
+ * One timer serves every controller: it fires at multiples of 1 / control_rate of ROS time, so
  * the ticks fall on the instants of a lockstep simulator's control ticks whatever the start time,
  * and a hundred controllers do not load roscpp's timer manager with a hundred re-armed timers.
+ * Outside lockstep it fires at every tick. In lockstep the odometry stamped at the ticks drives the
+ * controllers, and the clock's ticks only matter before the first odometry, while it is stale, and
+ * while a topic goal waits to be forwarded: the timer is armed for the first tick at which any
+ * controller needs it (PostureController::nextTimerTickNs), not for every one. Every re-arm of a
+ * sim-time timer wakes roscpp's timer thread and sorts its list of all the process's timers; at
+ * every period that lay on the lockstep loop's path.
  */
 class ControllerGroup
 {
@@ -41,10 +47,11 @@ public:
 
 private:
   void timerCallback(const ros::TimerEvent& event);
-  /// Re-arms the one-shot timer for the next multiple of the control period after `clock`.
+  /// Re-arms the one-shot timer for the next tick after `clock` that a controller needs.
   void scheduleNextTick(const ros::Time& clock);
 
   TickGrid grid_;  ///< the ticks k / control_rate
+  bool lockstep_ = false;  ///< the timer is armed only for the ticks a controller needs (see the class)
   ros::Timer timer_;
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

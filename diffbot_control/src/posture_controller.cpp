@@ -161,7 +161,7 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   , action_server_(
         withStatusListTimeout(nh_, "go_to_pose"), "go_to_pose",
         [this](GoToPoseServer::GoalHandle handle) { submit(ActionGoal(handle)); },
-        [this](GoToPoseServer::GoalHandle handle) { cancelGoal(handle); }, false)
+        [this](GoToPoseServer::GoalHandle handle) { cancelGoal(handle); })
   , ends_(nh_)
   , reconfigure_server_(reconfigure_mutex_, private_nh_)
   , diagnostics_(nh_, private_nh_)
@@ -207,10 +207,10 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
       ros::WallDuration(kStartupCheckDelay), [this](const ros::WallTimerEvent&) { checkStartup(); }, true);
   if (params.serve_move_base)
   {
-    move_base_server_ = std::make_unique<MoveBaseServer>(
+    move_base_server_ = std::make_unique<TickedActionServer<move_base_msgs::MoveBaseAction>>(
         withStatusListTimeout(nh_, kMoveBaseAction), kMoveBaseAction,
         [this](MoveBaseServer::GoalHandle handle) { submit(ActionGoal(handle)); },
-        [this](MoveBaseServer::GoalHandle handle) { cancelGoal(handle); }, false);
+        [this](MoveBaseServer::GoalHandle handle) { cancelGoal(handle); });
     move_base_server_->start();
   }
   ROS_INFO("posture controller ready: K1 %g, K2 %g, K3 %g, %g Hz, tolerances %g m / %g rad, max wheel speed %g "
@@ -266,6 +266,10 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
   if (update.time_jumped_back)
   {
     tf_buffer_->clear();  // transforms of the old timeline would be used at the new one's stamps
+    if (tick_request_)
+    {
+      tick_request_();  // the timer's next tick was worked out on the old timeline
+    }
   }
   if (update.tick_due)
   {
@@ -279,6 +283,10 @@ void PostureController::topicGoalCallback(const ros::MessageEvent<const geometry
   // Stored; the next tick forwards the newest (forwardTopicGoal): a burst of topic goals becomes
   // at most one action goal per control period, and nothing queues up.
   queued_topic_goal_ = event.getConstMessage();
+  if (tick_request_)
+  {
+    tick_request_();
+  }
 }
 
 void PostureController::forwardTopicGoal(const ros::Time& now)
@@ -501,14 +509,33 @@ void PostureController::timerTick(const ros::Time& now)
   if (const std::optional<TickResult> report = core_.lockstepClockTick(toNs(now)))
   {
     publishResult(*report);
-    diagnostics_.update();
+    periodicOutputs(now);
   }
+}
+
+int64_t PostureController::nextTimerTickNs(int64_t clock_ns) const
+{
+  if (!core_.params().lockstep || queued_topic_goal_)
+  {
+    return core_.grid().next(clock_ns);
+  }
+  return core_.nextLockstepCheckNs(clock_ns);
 }
 
 void PostureController::controlStep(const ros::Time& now)
 {
   resolvePendingGoal();
   publishResult(core_.tick(toNs(now)));
+  periodicOutputs(now);
+}
+
+void PostureController::periodicOutputs(const ros::Time& now)
+{
+  action_server_.publishStatusAt(now);
+  if (move_base_server_)
+  {
+    move_base_server_->publishStatusAt(now);
+  }
   diagnostics_.update();  // publishes at its own period (~diagnostic_period of ROS time)
 }
 

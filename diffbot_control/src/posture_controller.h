@@ -12,6 +12,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +20,7 @@
 #include "diffbot_control/PostureControllerConfig.h"
 #include "action_goal.h"
 #include "goal_ends.h"
+#include "ticked_action_server.h"
 #include "diffbot_control/controller_core.h"
 #include "diffbot_control/controller_params.h"
 
@@ -112,6 +114,21 @@ public:
    */
   void timerTick(const ros::Time& now);
 
+  /**
+   * \brief The first tick after `clock_ns` at which this controller needs timerTick(): the next
+   *        tick outside lockstep, or while a topic goal waits to be forwarded; in lockstep else the
+   *        first tick at which the odometry could be stale (ControllerCore::nextLockstepCheckNs).
+   * \param clock_ns the clock [ns, ROS time]
+   * \return a tick [ns, ROS time]
+   */
+  int64_t nextTimerTickNs(int64_t clock_ns) const;
+
+  /**
+   * \brief Sets what a topic goal calls so that the owner's timer brings timerTick() forward to the
+   *        next tick (in lockstep it may be armed far ahead). \param request the owner's re-arm
+   */
+  void setTickRequest(std::function<void()> request) { tick_request_ = std::move(request); }
+
 private:
   /// A goal in another frame, waiting for tf2 to bring it into odom.
   struct PendingGoal
@@ -139,6 +156,8 @@ private:
   void reconfigureCallback(PostureControllerConfig& config, uint32_t level);
   /// One control period at the given tick: a goal waiting for tf2, the core's tick, the diagnostics.
   void controlStep(const ros::Time& now);
+  /// What every tick does besides the core's: the actions' status topics, the diagnostics. \param now [ROS time]
+  void periodicOutputs(const ros::Time& now);
   /// Logs, ends goals, publishes the command, controller_state and feedback of one tick's result.
   void publishResult(const TickResult& result);
   /// Diagnostic task: the controller status (ERROR on ODOM_TIMEOUT) and the odometry age.
@@ -170,8 +189,9 @@ private:
   ros::Subscriber goal_sub_;
   ros::Subscriber simple_goal_sub_;  ///< move_base_simple/goal (rviz's 2D Nav Goal)
   actionlib::GoalIDGenerator goal_ids_;
-  GoToPoseServer action_server_;
-  std::unique_ptr<MoveBaseServer> move_base_server_;  ///< null when ~serve_move_base is false
+  TickedActionServer<diffbot_msgs::GoToPoseAction> action_server_;
+  /// null when ~serve_move_base is false
+  std::unique_ptr<TickedActionServer<move_base_msgs::MoveBaseAction>> move_base_server_;
   GoalEnds ends_;  ///< after the servers: the goals still waiting end before the servers go
 
   boost::recursive_mutex reconfigure_mutex_;
@@ -184,6 +204,7 @@ private:
 
   std::string odom_frame_ = kDefaultOdomFrame;  ///< frame of the goals: the odometry's
   geometry_msgs::PoseStamped::ConstPtr queued_topic_goal_;  ///< newest topic goal, until the next tick
+  std::function<void()> tick_request_;  ///< the owner's timer re-arm for the next tick (setTickRequest)
   GoalId next_goal_id_ = 1;
   std::optional<ActiveGoal> active_;   ///< the goal the core drives or holds
   std::optional<PendingGoal> pending_;  ///< a valid goal waiting for tf2

@@ -570,6 +570,33 @@ TEST_F(LockstepCoreTest, OdometryOnTheGridDrivesEachTickOnceAndIdleTicksCommand)
   EXPECT_FALSE(robot_.sendOdometry(tickNs(1) + 2 * kTickToleranceNs).tick_due);
 }
 
+TEST_F(LockstepCoreTest, ClockCheckIsArmedNoLaterThanTheFirstTickThatReports)
+{
+  // The controllers' timer sleeps until nextLockstepCheckNs(): it must never pass a tick at which
+  // lockstepClockTick() would report, and need not wake at every tick while the odometry is in time.
+  EXPECT_EQ(lockstep_.nextLockstepCheckNs(tickNs(0)), tickNs(1)) << "before any odometry: every tick";
+  ASSERT_TRUE(robot_.sendOdometry(tickNs(1)).tick_due);
+  lockstep_.tick(tickNs(1));
+  int first_report = -1;
+  for (int k = 2; k < 1000 && first_report < 0; ++k)
+  {
+    ControllerCore probe = lockstep_;  // a report changes the core: each tick on a copy
+    if (probe.lockstepClockTick(tickNs(k)))
+    {
+      first_report = k;
+    }
+  }
+  ASSERT_GT(first_report, 3);
+  const int64_t armed = lockstep_.nextLockstepCheckNs(tickNs(1));
+  EXPECT_LE(armed, tickNs(first_report)) << "armed past the first report";
+  EXPECT_GE(armed, tickNs(first_report - 1)) << "armed for ticks that cannot report";
+  EXPECT_EQ(lockstep_.nextLockstepCheckNs(armed), tickNs(first_report)) << "an early check is followed by the real one";
+  EXPECT_EQ(lockstep_.nextLockstepCheckNs(tickNs(first_report)), tickNs(first_report + 1))
+      << "stale odometry: every tick";
+  ASSERT_TRUE(robot_.sendOdometry(tickNs(2)).tick_due);
+  EXPECT_GT(lockstep_.nextLockstepCheckNs(tickNs(2)), armed) << "newer odometry moves the check on";
+}
+
 TEST_F(LockstepCoreTest, ClockReportsMissingOrLateOdometryWithoutTakingTheTick)
 {
   const std::optional<TickResult> none_yet = lockstep_.lockstepClockTick(tickNs(0));

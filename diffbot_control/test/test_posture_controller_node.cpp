@@ -1,6 +1,7 @@
 // posture_controller_node against the kit's fake world: this test publishes /clock and the odometry
 // of a kinematic robot that follows wheel_cmd (eq 1, 4), so each check controls time exactly.
 
+#include <actionlib_msgs/GoalStatusArray.h>
 #include <actionlib/client/simple_action_client.h>
 #include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/GoToPoseAction.h>
@@ -537,6 +538,37 @@ TEST_F(PostureControllerNode, TicksFallOnTheControlGridAsALockstepSimulatorNeeds
     }
   }
   w.world.setHeld(false);
+}
+
+TEST_F(PostureControllerNode, ActionStatusComesAtActionlibsRateOfRosTime)
+{
+  // The status of both actions is published from the controller's ticks (TickedActionServer), as
+  // actionlib's own timer would: every 1 / actionlib_status_frequency (default 5 Hz) of ROS time.
+  Rig& w = *rig_;
+  constexpr double kWindow = 2.0;            // [s, sim time]
+  constexpr double kActionlibPeriod = 0.2;   // 1 / 5 Hz [s]
+  std::vector<ros::Time> go_to_pose;
+  std::vector<ros::Time> move_base;
+  const auto record = [](std::vector<ros::Time>& stamps) {
+    return [&stamps](const actionlib_msgs::GoalStatusArray::ConstPtr& msg) { stamps.push_back(msg->header.stamp); };
+  };
+  ros::Subscriber a = w.nh.subscribe<actionlib_msgs::GoalStatusArray>("go_to_pose/status", 100, record(go_to_pose));
+  ros::Subscriber b = w.nh.subscribe<actionlib_msgs::GoalStatusArray>("move_base/status", 100, record(move_base));
+  ASSERT_TRUE(w.runUntil([&] { return !go_to_pose.empty() && !move_base.empty(); }, kReactionTime));
+  go_to_pose.clear();
+  move_base.clear();
+  w.runFor(kWindow);
+  for (const std::vector<ros::Time>* stamps : { &go_to_pose, &move_base })
+  {
+    const double expected = kWindow / kActionlibPeriod;
+    EXPECT_NEAR(static_cast<double>(stamps->size()), expected, 2.0);
+    for (size_t i = 1; i < stamps->size(); ++i)
+    {
+      EXPECT_GE(((*stamps)[i] - (*stamps)[i - 1]).toSec(), kActionlibPeriod - 1e-9) << (*stamps)[i];
+    }
+  }
+  ros::NodeHandle params;
+  EXPECT_FALSE(params.hasParam("go_to_pose/actionlib_status_frequency")) << "the key is set only while actionlib reads it";
 }
 
 TEST_F(PostureControllerNode, GainsAndTolerancesAreReconfigurableAndInvalidValuesRefused)

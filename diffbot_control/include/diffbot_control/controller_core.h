@@ -234,6 +234,17 @@ public:
    */
   std::optional<TickResult> lockstepClockTick(int64_t now_ns);
 
+  /**
+   * \brief Lockstep only: the earliest tick after `clock_ns` at which lockstepClockTick() could
+   *        report, as things stand: the next tick before the first odometry or while it is stale,
+   *        else a tick before the latest odometry turns odom_timeout old. Until then the clock's
+   *        ticks need not be taken (the odometry stamped at them drives the controller); a later
+   *        odometry only moves the answer on, so a check taken at it is at worst early, never late.
+   * \param clock_ns the clock [ns]
+   * \return a tick on the grid, after `clock_ns` [ns]
+   */
+  int64_t nextLockstepCheckNs(int64_t clock_ns) const;
+
   /// \brief The control ticks.
   const TickGrid& grid() const { return grid_; }
 
