@@ -45,10 +45,32 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
   {
     // A topic goal waits for the next tick; in lockstep the timer may be armed further ahead.
     controller->setTickRequest([this] { scheduleNextTick(ros::Time::now()); });
+    if (lockstep_ && controllers_.size() > 1)
+    {
+      controller->holdCommands([this] {
+        if (++held_commands_ >= controllers_.size())
+        {
+          flushCommands();
+        }
+      });
+    }
   }
   timer_ = ros::NodeHandle(nh).createTimer(ros::Duration(1.0 / params.control_rate), &ControllerGroup::timerCallback,
                                            this, true /* oneshot */, false /* autostart */);
   scheduleNextTick(ros::Time::now());
+}
+
+void ControllerGroup::flushCommands()
+{
+  if (held_commands_ == 0)
+  {
+    return;
+  }
+  for (auto& controller : controllers_)
+  {
+    controller->flushCommand();
+  }
+  held_commands_ = 0;
 }
 
 void ControllerGroup::scheduleNextTick(const ros::Time& clock)

@@ -13,6 +13,13 @@
 namespace diffbot_control
 {
 
+/// Longest block of the loop that serves a group's callbacks in one wait [s, wall]: how soon it
+/// sees a shutdown or the nodelet being unloaded.
+constexpr double kCallbackWait = 0.1;
+/// The nodelet in lockstep: how long its thread looks for the next callback before it sleeps,
+/// while they come this close (diffbot_msgs/callback_wait.h) [s, wall].
+constexpr double kLockstepLook = 0.0002;
+
 /**
  * \brief The posture controllers of one node or nodelet, sharing one TF listener.
  *
@@ -45,6 +52,16 @@ public:
   /// \brief Number of controllers (robots) [-].
   std::size_t size() const { return controllers_.size(); }
 
+  /// \brief True when the controllers run in lockstep with the simulator.
+  bool lockstep() const { return lockstep_; }
+
+  /**
+   * \brief Publishes the wheel commands held back (a lockstep fleet's commands of one tick go out
+   *        together once every controller has computed its own, or when the owner has served every
+   *        callback queued: the owner calls this each time it has, before it blocks).
+   */
+  void flushCommands();
+
 private:
   void timerCallback(const ros::TimerEvent& event);
   /// Re-arms the one-shot timer for the next tick after `clock` that a controller needs.
@@ -56,6 +73,7 @@ private:
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::vector<std::unique_ptr<PostureController>> controllers_;
+  std::size_t held_commands_ = 0;  ///< commands held since the last flush [-]
 };
 
 }  // namespace diffbot_control

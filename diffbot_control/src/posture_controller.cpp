@@ -491,7 +491,19 @@ void PostureController::sendCommand(const WheelCommand& command, const ros::Time
     msg->header.frame_id = "base_link";
     msg->right = command.wheels.right;
     msg->left = command.wheels.left;
-    command_pub_.publish(msg);
+    if (command_held_)
+    {
+      if (held_command_)
+      {
+        command_pub_.publish(held_command_);  // a second tick before the owner's flush: in order
+      }
+      held_command_ = msg;  // the owner sends it with the group's (flushCommand)
+      command_held_();
+    }
+    else
+    {
+      command_pub_.publish(msg);
+    }
   }
   command_frequency_->tick();
 }
@@ -511,6 +523,17 @@ void PostureController::timerTick(const ros::Time& now)
     publishResult(*report);
     periodicOutputs(now);
   }
+}
+
+bool PostureController::flushCommand()
+{
+  if (!held_command_)
+  {
+    return false;
+  }
+  command_pub_.publish(held_command_);
+  held_command_.reset();
+  return true;
 }
 
 int64_t PostureController::nextTimerTickNs(int64_t clock_ns) const

@@ -5,6 +5,7 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <diffbot_msgs/ControllerState.h>
+#include <diffbot_msgs/WheelVelocities.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -129,6 +130,17 @@ public:
    */
   void setTickRequest(std::function<void()> request) { tick_request_ = std::move(request); }
 
+  /**
+   * \brief Lockstep in a group: each tick's wheel_cmd is held instead of published, and `held`
+   *        is called; the owner then publishes the commands of all its controllers together
+   *        (flushCommand()). A lockstep simulator waits for every robot's command of a tick, so
+   *        one burst wakes it once instead of once per robot. \param held the owner's count
+   */
+  void holdCommands(std::function<void()> held) { command_held_ = std::move(held); }
+
+  /// \brief Publishes the command held since the last call, if any. \return true if one was held
+  bool flushCommand();
+
 private:
   /// A goal in another frame, waiting for tf2 to bring it into odom.
   struct PendingGoal
@@ -205,6 +217,8 @@ private:
   std::string odom_frame_ = kDefaultOdomFrame;  ///< frame of the goals: the odometry's
   geometry_msgs::PoseStamped::ConstPtr queued_topic_goal_;  ///< newest topic goal, until the next tick
   std::function<void()> tick_request_;  ///< the owner's timer re-arm for the next tick (setTickRequest)
+  std::function<void()> command_held_;  ///< set: wheel_cmd is held for the owner (holdCommands)
+  diffbot_msgs::WheelVelocities::Ptr held_command_;  ///< the tick's command until flushCommand()
   GoalId next_goal_id_ = 1;
   std::optional<ActiveGoal> active_;   ///< the goal the core drives or holds
   std::optional<PendingGoal> pending_;  ///< a valid goal waiting for tf2

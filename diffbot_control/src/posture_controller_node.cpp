@@ -1,6 +1,7 @@
 // posture_controller_node: drives the robot (or a fleet, ~robots) to a goal posture with the law of
 // Cerkala et al. (2015).
 
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 
 #include <cstdlib>
@@ -24,6 +25,15 @@ int main(int argc, char** argv)
     ROS_FATAL("%s", e.what());
     return EXIT_FAILURE;
   }
-  ros::spin();
+  // ros::spin(), and after every batch of callbacks the wheel commands a lockstep fleet holds back
+  // to send together (ControllerGroup::flushCommands). It sleeps between callbacks, unlike the
+  // nodelet's thread (posture_controller_nodelet.cpp): across processes roscpp's own threads take
+  // each message in and out, and a thread looking for callbacks would only take their core.
+  ros::CallbackQueue& queue = *ros::getGlobalCallbackQueue();
+  while (ros::ok())
+  {
+    queue.callAvailable(ros::WallDuration(diffbot_control::kCallbackWait));
+    controllers->flushCommands();
+  }
   return EXIT_SUCCESS;
 }

@@ -11,14 +11,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include <diffbot_msgs/callback_wait.h>
+
 #include "controller_group.h"
 
 namespace diffbot_control
 {
-
-/// Longest block of the controllers' thread in one wait for callbacks [s, wall]: how soon it sees
-/// the nodelet being unloaded.
-constexpr double kCallbackWait = 0.1;
 
 /**
  * \brief Nodelet "diffbot_control/PostureControllerNodelet": the controllers of
@@ -30,7 +28,11 @@ constexpr double kCallbackWait = 0.1;
  * them: one at a time, in order. The manager's worker threads would take each callback through
  * two hand-offs (its dispatch thread, then a worker) and one callback per hand-off; this thread is
  * woken once by the odometry and drains every callback queued meanwhile (a fleet's odometry of
- * one period in one wake-up). In lockstep that hand-off is on the critical path of every period.
+ * one period in one wake-up). In lockstep that hand-off is on the critical path of every period,
+ * and the thread looks for the next callback for a while before it sleeps (kLockstepLook): the
+ * simulator's odometry comes within a round trip through the manager, and a sleep would cost a
+ * wake-up each time. (posture_controller_node does not look: across processes roscpp's own threads
+ * carry each message, and a looking thread would only take their core.)
  */
 class PostureControllerNodelet : public nodelet::Nodelet
 {
@@ -63,9 +65,11 @@ private:
       return;
     }
     thread_ = std::thread([this] {
+      diffbot_msgs::CallbackWait wait(queue_, controllers_->lockstep() ? kLockstepLook : 0.0, kCallbackWait);
       while (!stop_ && ros::ok())
       {
-        queue_.callAvailable(ros::WallDuration(kCallbackWait));
+        wait.callAvailable();
+        controllers_->flushCommands();  // every callback queued is served: send what is held
       }
     });
   }

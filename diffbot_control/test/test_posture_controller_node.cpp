@@ -554,7 +554,8 @@ TEST_F(PostureControllerNode, ActionStatusComesAtActionlibsRateOfRosTime)
   };
   ros::Subscriber a = w.nh.subscribe<actionlib_msgs::GoalStatusArray>("go_to_pose/status", 100, record(go_to_pose));
   ros::Subscriber b = w.nh.subscribe<actionlib_msgs::GoalStatusArray>("move_base/status", 100, record(move_base));
-  ASSERT_TRUE(w.runUntil([&] { return !go_to_pose.empty() && !move_base.empty(); }, kReactionTime));
+  // The status topic is latched: the last status comes on connecting, without the clock moving.
+  ASSERT_TRUE(waitFor([&] { return !go_to_pose.empty() && !move_base.empty(); }, kStartupTimeout));
   go_to_pose.clear();
   move_base.clear();
   w.runFor(kWindow);

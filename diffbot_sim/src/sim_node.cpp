@@ -23,6 +23,9 @@ constexpr double kWarnPeriod = 2.0;     ///< throttle period of repeated warning
 constexpr double kMaxLagPeriods = 10.0;
 constexpr double kClockEpsilon = 1e-9;  ///< tolerance of clock comparisons in follower mode [s]
 constexpr double kLockstepPoll = 0.001; ///< longest block of one callback wait [s, wall]
+/// Lockstep at full speed in a nodelet manager: how long the wait for a command looks for it before
+/// sleeping, while commands come this close (diffbot_msgs/callback_wait.h) [s, wall].
+constexpr double kLockstepCommandLook = 0.0002;
 /// While a lockstep wait lasts beyond lockstep_timeout, the diagnostics are published this often
 /// (simulated time stands still then, and the updater's own period is in simulated time) [s, wall].
 constexpr double kStallReportPeriod = 1.0;
@@ -58,8 +61,12 @@ RobotOutputs readOutputs(ParamReader& reader)
 }
 }  // namespace
 
-SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
-  : nh_(nh), private_nh_(private_nh), diagnostics_(nh, private_nh)
+SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool look_for_commands)
+  : nh_(nh)
+  , private_nh_(private_nh)
+  , command_wait_(queue_, look_for_commands ? kLockstepCommandLook : 0.0, kLockstepPoll)
+  , paced_command_wait_(queue_, 0.0, kLockstepPoll)
+  , diagnostics_(nh, private_nh)
 {
   nh_.setCallbackQueue(&queue_);
   private_nh_.setCallbackQueue(&queue_);
@@ -179,6 +186,8 @@ void SimNode::waitForLockstepCommands()
 {
   const ros::Time tick = simStamp();
   const ros::WallTime begin = ros::WallTime::now();
+  // At full speed (in a nodelet manager) the commands come within a round trip: looked for first.
+  diffbot_msgs::CallbackWait& command_wait = pacing() > 0.0 ? paced_command_wait_ : command_wait_;
   for (const auto& robot : robots_)
   {
     robot->beginLockstepWait(tick);
@@ -207,7 +216,7 @@ void SimNode::waitForLockstepCommands()
         diagnostics_.force_update();
         next_report = now + ros::WallDuration(kStallReportPeriod);
       }
-      queue_.callAvailable(ros::WallDuration(kLockstepPoll));
+      command_wait.callAvailable();
     }
     if (stalled)
     {

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <diffbot_msgs/callback_wait.h>
+
 #include "sim_robot.h"
 
 namespace diffbot_sim
@@ -44,8 +46,13 @@ public:
    * \param private_nh private node handle (~odom_frame, ~base_frame, ~publish_clock, ~publish_tf,
    *        ~robots, ~robot_prefix, ~left_wheel_joint, ~right_wheel_joint, ~pose_covariance_diagonal,
    *        ~twist_covariance_diagonal, ~initial_x, ~initial_y, ~initial_yaw)
+   * \param look_for_commands lockstep at full speed: look for the tick's commands for a while
+   *        before sleeping (diffbot_msgs/callback_wait.h); true in a nodelet manager, where the
+   *        controllers' commands come from a thread of the same process within a round trip;
+   *        false in a process of its own, where roscpp's threads carry them and a looking thread
+   *        would only take their core
    */
-  SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+  SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool look_for_commands = false);
 
   /// \brief True when the parameters were valid and the node is ready to run.
   bool configured() const { return !robots_.empty(); }
@@ -87,6 +94,8 @@ private:
   bool publish_tf_ = true;     ///< false: no odom -> base TF (an EKF publishes it)
   double time_offset_ = 0.0;   ///< sim time of the follower's start on the leader's clock [s]
   std::atomic<bool> stop_{ false };
+  diffbot_msgs::CallbackWait command_wait_;        ///< lockstep at full speed: looks (if asked), then sleeps
+  diffbot_msgs::CallbackWait paced_command_wait_;  ///< lockstep paced: sleeps
 
   diagnostic_updater::Updater diagnostics_;
 };

@@ -36,7 +36,7 @@ public:
 private:
   void onInit() override
   {
-    node_ = std::make_unique<SimNode>(getNodeHandle(), getPrivateNodeHandle());
+    node_ = std::make_unique<SimNode>(getNodeHandle(), getPrivateNodeHandle(), true /* look_for_commands */);
     if (!node_->configured())
     {
       NODELET_FATAL("diffbot_sim: %s", node_->error().c_str());

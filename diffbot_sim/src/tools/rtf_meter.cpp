@@ -1,5 +1,5 @@
 // Measures the real-time factor of a running simulation: simulated seconds of /clock per wall
-// second, over a wall-clock window. Run it with use_sim_time false:
+// second, over a wall-clock window (it runs on wall time whatever /use_sim_time says):
 //   rtf_meter [window_s] [warmup_s] [--continuous]
 //     prints "rtf_meter: sim 12.3 s in 1.00 s wall: RTF 12.3"
 //
@@ -28,6 +28,8 @@ constexpr double kDefaultWarmup = 1.0;   ///< time after the first /clock before
 constexpr double kClockTimeout = 30.0;   ///< wait for the first /clock [s, wall]
 constexpr double kPoll = 0.001;          ///< callback wait [s, wall]
 constexpr uint32_t kQueue = 100;         ///< subscriber queue [messages]
+/// What /use_sim_time is remapped to: a key nobody sets, so roscpp runs this node on wall time.
+constexpr const char* kWallTimeKey = "/rtf_meter_runs_on_wall_time";
 
 /// A /clock reading: the simulated time and the wall time it arrived at.
 struct Sample
@@ -64,18 +66,24 @@ std::optional<Sample> sampleClock(ros::NodeHandle& nh, double timeout)
 
 int main(int argc, char** argv)
 {
-  ros::init(argc, argv, "rtf_meter", ros::init_options::AnonymousName);
+  // Wall time whatever /use_sim_time says (the launch files set it true): with sim time roscpp
+  // would subscribe this node to /clock for its own clock, every message of it, all the time.
+  std::vector<char*> args(argv, argv + argc);
+  std::string wall_time_remap = std::string("/use_sim_time:=") + kWallTimeKey;
+  args.push_back(wall_time_remap.data());
+  int ros_argc = static_cast<int>(args.size());
+  ros::init(ros_argc, args.data(), "rtf_meter", ros::init_options::AnonymousName);
   bool continuous = false;
   std::vector<double> numbers;
-  for (int i = 1; i < argc; ++i)
+  for (int i = 1; i < ros_argc; ++i)
   {
-    if (std::strcmp(argv[i], "--continuous") == 0)
+    if (std::strcmp(args[i], "--continuous") == 0)
     {
       continuous = true;
     }
     else
     {
-      numbers.push_back(std::stod(argv[i]));
+      numbers.push_back(std::stod(args[i]));
     }
   }
   const double window = numbers.size() > 0 ? numbers[0] : kDefaultWindow;
