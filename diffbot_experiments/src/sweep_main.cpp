@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "package_files.h"
 #include "sweep.h"
 #include "yaml_fields.h"
 #include "diffbot_msgs/python_script.h"
@@ -226,26 +227,6 @@ private:
   std::thread drawer_;
 };
 
-/// The package's file, or empty when the package is not found.
-std::string packageFile(const std::string& package, const std::string& relative)
-{
-  const std::string path = ros::package::getPath(package);
-  return path.empty() ? std::string() : path + "/" + relative;
-}
-
-/// A grid given by a bare name (no folder) that is no file here: the shipped config/sweeps/ one of
-/// that name, with ".yaml" added when it has no extension; otherwise the path as given.
-std::string gridPath(const std::string& given)
-{
-  if (given.find('/') != std::string::npos || std::filesystem::exists(given))
-  {
-    return given;
-  }
-  const std::string name = std::filesystem::path(given).has_extension() ? given : given + ".yaml";
-  const std::string shipped = packageFile("diffbot_experiments", "config/sweeps/" + name);
-  return !shipped.empty() && std::filesystem::exists(shipped) ? shipped : given;
-}
-
 /// Draws the maps of the sweep in `output` by plot_sweep.py; returns the exit code (0: drawn).
 int drawMaps(const std::string& output, const std::string& mark)
 {
@@ -383,11 +364,11 @@ int main(int argc, char** argv)
   }
   if (args.controller.empty())
   {
-    args.controller = packageFile("diffbot_control", "config/posture_controller.yaml");
+    args.controller = diffbot_experiments::packageFile("diffbot_control", "config/posture_controller.yaml");
   }
   if (args.config.empty())
   {
-    args.config = packageFile("diffbot_description", "config/diffbot.yaml");
+    args.config = diffbot_experiments::packageFile("diffbot_description", "config/diffbot.yaml");
   }
   if (args.controller.empty() || args.config.empty())
   {
@@ -403,7 +384,7 @@ int main(int argc, char** argv)
   SweepSpec spec;
   if (!args.grid.empty())
   {
-    error = diffbot_experiments::loadSweepSpec(gridPath(args.grid), spec);
+    error = diffbot_experiments::loadSweepSpec(diffbot_experiments::gridPath(args.grid), spec);
   }
   else
   {

@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "package_files.h"
 #include "sweep.h"
 #include "tune.h"
 #include "diffbot_msgs/python_script.h"
@@ -50,7 +51,8 @@ constexpr const char* kUsage =
     "  --config FILE         the robot (e.g. diffbot_description/config/robots/heavy.yaml)\n"
     "  --controller FILE     the controller's keys, loaded first, and the file tuned.yaml copies\n"
     "                        (default: diffbot_control/config/posture_controller.yaml)\n"
-    "  --grid FILE           the starts (default: diffbot_experiments/config/sweeps/default.yaml)\n"
+    "  --grid FILE           the starts (default: diffbot_experiments/config/sweeps/default.yaml); a bare\n"
+    "                        name (default, bench) is a shipped config/sweeps/ grid, as for sweep\n"
     "  --objective NAME      the statistic of time to reach to minimise (default p95)\n"
     "  --max-path-ratio R    bound on path length / straight distance of every run (default: the\n"
     "                        shipped gains' worst on the grid)\n"
@@ -142,13 +144,6 @@ std::string parseArgs(const std::vector<std::string>& args, Args& out, bool& hel
   return out.config.empty() ? "--config ROBOT.yaml is required" : "";
 }
 
-/// The package's file, or empty when the package is not found.
-std::string packageFile(const std::string& package, const std::string& relative)
-{
-  const std::string path = ros::package::getPath(package);
-  return path.empty() ? std::string() : path + "/" + relative;
-}
-
 /// Redraws "tune [#####.....] 12.5/24 grids, 40 candidates, best p95 3.210 s" on stderr.
 void drawProgress(double grids, double budget, std::size_t candidates, double best, const char* objective)
 {
@@ -234,11 +229,11 @@ int main(int argc, char** argv)
   }
   if (args.controller.empty())
   {
-    args.controller = packageFile("diffbot_control", "config/posture_controller.yaml");
+    args.controller = dx::packageFile("diffbot_control", "config/posture_controller.yaml");
   }
   if (args.grid.empty())
   {
-    args.grid = packageFile("diffbot_experiments", "config/sweeps/default.yaml");
+    args.grid = dx::packageFile("diffbot_experiments", "config/sweeps/default.yaml");
   }
   if (args.controller.empty() || args.grid.empty())
   {
@@ -250,6 +245,7 @@ int main(int argc, char** argv)
   dx::SweepSpec spec;
   if (error.empty())
   {
+    args.grid = dx::gridPath(args.grid);
     error = dx::loadSweepSpec(args.grid, spec);
   }
   std::string controller_text;
