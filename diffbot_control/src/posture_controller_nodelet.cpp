@@ -6,6 +6,8 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include <pthread.h>
+
 #include <atomic>
 #include <memory>
 #include <stdexcept>
@@ -17,6 +19,9 @@
 
 namespace diffbot_control
 {
+
+/// Name of the controllers' thread in the manager (at most 15 characters).
+constexpr char kThreadName[] = "diffbot_control";
 
 /**
  * \brief Nodelet "diffbot_control/PostureControllerNodelet": the controllers of
@@ -65,6 +70,7 @@ private:
       return;
     }
     thread_ = std::thread([this] {
+      pthread_setname_np(pthread_self(), kThreadName);  // top -H and perf name it
       diffbot_msgs::CallbackWait wait(queue_, controllers_->lockstep() ? kLockstepLook : 0.0, kCallbackWait);
       while (!stop_ && ros::ok())
       {

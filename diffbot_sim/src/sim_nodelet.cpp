@@ -5,6 +5,8 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 
+#include <pthread.h>
+
 #include <memory>
 #include <thread>
 
@@ -12,6 +14,9 @@
 
 namespace diffbot_sim
 {
+
+/// Name of the simulator's thread in the manager (at most 15 characters).
+constexpr char kThreadName[] = "diffbot_sim";
 
 /**
  * \brief Nodelet "diffbot_sim/SimNodelet": runs SimNode's loop on its own thread. The parameters are
@@ -43,7 +48,10 @@ private:
       ros::requestShutdown();
       return;
     }
-    thread_ = std::thread([this] { node_->run(); });
+    thread_ = std::thread([this] {
+      pthread_setname_np(pthread_self(), kThreadName);  // top -H and perf name it
+      node_->run();
+    });
   }
 
   std::unique_ptr<SimNode> node_;
