@@ -18,6 +18,12 @@ inline std::string packageFile(const std::string& package, const std::string& re
   return path.empty() ? std::string() : path + "/" + relative;
 }
 
+/// \brief diffbot_control's shipped controller file, loaded before the robot's; empty when not found.
+inline std::string shippedControllerFile()
+{
+  return packageFile("diffbot_control", "config/posture_controller.yaml");
+}
+
 /**
  * \brief A grid given by a bare name (no folder) that is no file here: the shipped
  *        config/sweeps/ one of that name, with ".yaml" added when it has no extension; otherwise

@@ -364,7 +364,7 @@ int main(int argc, char** argv)
   }
   if (args.controller.empty())
   {
-    args.controller = diffbot_experiments::packageFile("diffbot_control", "config/posture_controller.yaml");
+    args.controller = diffbot_experiments::shippedControllerFile();
   }
   if (args.config.empty())
   {

@@ -229,7 +229,7 @@ int main(int argc, char** argv)
   }
   if (args.controller.empty())
   {
-    args.controller = dx::packageFile("diffbot_control", "config/posture_controller.yaml");
+    args.controller = dx::shippedControllerFile();
   }
   if (args.grid.empty())
   {

@@ -65,7 +65,6 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, b
   : nh_(nh)
   , private_nh_(private_nh)
   , command_wait_(queue_, look_for_commands ? kLockstepCommandLook : 0.0, kLockstepPoll)
-  , paced_command_wait_(queue_, 0.0, kLockstepPoll)
   , diagnostics_(nh, private_nh)
 {
   nh_.setCallbackQueue(&queue_);
@@ -187,7 +186,7 @@ void SimNode::waitForLockstepCommands()
   const ros::Time tick = simStamp();
   const ros::WallTime begin = ros::WallTime::now();
   // At full speed (in a nodelet manager) the commands come within a round trip: looked for first.
-  diffbot_msgs::CallbackWait& command_wait = pacing() > 0.0 ? paced_command_wait_ : command_wait_;
+  const bool full_speed = !(pacing() > 0.0);
   for (const auto& robot : robots_)
   {
     robot->beginLockstepWait(tick);
@@ -216,7 +215,14 @@ void SimNode::waitForLockstepCommands()
         diagnostics_.force_update();
         next_report = now + ros::WallDuration(kStallReportPeriod);
       }
-      command_wait.callAvailable();
+      if (full_speed)
+      {
+        command_wait_.callAvailable();
+      }
+      else
+      {
+        queue_.callAvailable(ros::WallDuration(kLockstepPoll));
+      }
     }
     if (stalled)
     {

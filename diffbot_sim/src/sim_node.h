@@ -94,8 +94,7 @@ private:
   bool publish_tf_ = true;     ///< false: no odom -> base TF (an EKF publishes it)
   double time_offset_ = 0.0;   ///< sim time of the follower's start on the leader's clock [s]
   std::atomic<bool> stop_{ false };
-  diffbot_msgs::CallbackWait command_wait_;        ///< lockstep at full speed: looks (if asked), then sleeps
-  diffbot_msgs::CallbackWait paced_command_wait_;  ///< lockstep paced: sleeps
+  diffbot_msgs::CallbackWait command_wait_;  ///< lockstep at full speed: looks (if asked), then sleeps
 
   diagnostic_updater::Updater diagnostics_;
 };
