@@ -1,10 +1,13 @@
 cmake_minimum_required(VERSION 3.10)
 project(diffbot_msgs)
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
   actionlib_msgs
   geometry_msgs
   message_generation
+  roscpp
   std_msgs
 )
 
@@ -26,14 +29,29 @@ generate_messages(DEPENDENCIES
 
 # include/diffbot_msgs: header-only helpers on the messages' quantities (planar.h, ROS-free), the
 # parameter reader of every node (param_reader.h, roscpp) and YAML files read as rosparam reads
-# them (yaml_params.h, yaml-cpp), as sensor_msgs ships image_encodings.h.
+# them (yaml_params.h, yaml-cpp), as sensor_msgs ships image_encodings.h; and one library, the
+# lockstep host where the simulator and controller nodelets of one manager meet (lockstep_host.h):
+# a library so that it is one per process.
 catkin_package(
   INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_lockstep
   CATKIN_DEPENDS
   actionlib_msgs
   geometry_msgs
   message_runtime
+  roscpp
   std_msgs
+)
+
+add_library(${PROJECT_NAME}_lockstep src/lockstep_host.cpp)
+target_include_directories(${PROJECT_NAME}_lockstep PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_lockstep ${catkin_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_lockstep PRIVATE -Wall -Wextra)
+add_dependencies(${PROJECT_NAME}_lockstep ${catkin_EXPORTED_TARGETS})
+install(TARGETS ${PROJECT_NAME}_lockstep
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -45,6 +63,11 @@ if(CATKIN_ENABLE_TESTING)
   # The ROS-free helpers of include/diffbot_msgs/planar.h (no ROS master).
   include_directories(include)
   catkin_add_gtest(test_planar test/test_planar.cpp)
+  # The lockstep host: which thread serves a guest's callback queue, and when (no ROS master).
+  catkin_add_gtest(test_lockstep_host test/test_lockstep_host.cpp)
+  if(TARGET test_lockstep_host)
+    target_link_libraries(test_lockstep_host ${PROJECT_NAME}_lockstep GTest::gtest_main)
+  endif()
   # ParamReader on the keys of YAML documents, typed as rosparam types them (no ROS master).
   find_package(roscpp REQUIRED)
   find_package(PkgConfig REQUIRED)

@@ -2,7 +2,7 @@
 <package format="3">
   <name>diffbot_msgs</name>
   <version>0.1.0</version>
-  <description>Messages, services and actions of the diffbot differential-drive simulator and posture controller, and the header-only helpers every diffbot package shares: planar poses and velocities (ROS-free) and the parameter reader.</description>
+  <description>Messages, services and actions of the diffbot differential-drive simulator and posture controller, and the header-only helpers every diffbot package shares: planar poses and velocities (ROS-free) the parameter reader, and the lockstep host where the simulator and controller nodelets of one manager share a thread.</description>
   <maintainer email="diffbot@example.com">diffbot developers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -11,11 +11,10 @@
   <depend>actionlib_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>
-  <build_export_depend>roscpp</build_export_depend>
+  <depend>roscpp</depend>
   <build_export_depend>xmlrpcpp</build_export_depend>
   <build_export_depend>yaml-cpp</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
-  <test_depend>roscpp</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>yaml-cpp</test_depend>
 </package>

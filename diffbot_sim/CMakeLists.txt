@@ -88,14 +88,18 @@ add_executable(${PROJECT_NAME}_node src/${PROJECT_NAME}_node.cpp)
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
-# Measurement tools: roscpp round trip between two processes, and the achieved real-time factor.
+# Measurement tools: roscpp round trip between two processes, the achieved real-time factor, and
+# the lockstep contract's messages alone (the bound of the lockstep rows of make bench).
 add_executable(ping_pong src/tools/ping_pong.cpp)
 target_link_libraries(ping_pong ${catkin_LIBRARIES})
 add_executable(rtf_meter src/tools/rtf_meter.cpp)
 target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
+add_executable(lockstep_bound src/tools/lockstep_bound.cpp)
+target_link_libraries(lockstep_bound ${catkin_LIBRARIES})
+add_dependencies(lockstep_bound ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_robot_file ping_pong rtf_meter
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_robot_file ping_pong rtf_meter lockstep_bound
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

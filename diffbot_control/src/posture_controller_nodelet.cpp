@@ -14,6 +14,7 @@
 #include <thread>
 
 #include <diffbot_msgs/callback_wait.h>
+#include <diffbot_msgs/lockstep_host.h>
 
 #include "controller_group.h"
 
@@ -38,6 +39,10 @@ constexpr char kThreadName[] = "diffbot_control";
  * simulator's odometry comes within a round trip through the manager, and a sleep would cost a
  * wake-up each time. (posture_controller_node does not look: across processes roscpp's own threads
  * carry each message, and a looking thread would only take their core.)
+ *
+ * In lockstep the queue joins the process's lockstep host (diffbot_msgs/lockstep_host.h): while a
+ * simulator nodelet of the manager runs lockstep at full speed, its thread serves this queue in
+ * its waits for the commands, and this thread stands aside. One thread at a time serves the queue.
  */
 class PostureControllerNodelet : public nodelet::Nodelet
 {
@@ -45,10 +50,15 @@ public:
   ~PostureControllerNodelet() override
   {
     stop_ = true;
+    if (guest_)
+    {
+      guest_->interrupt();
+    }
     if (thread_.joinable())
     {
       thread_.join();
     }
+    guest_.reset();        // the host no longer serves the queue
     controllers_.reset();  // unsubscribes before the queue goes
   }
 
@@ -69,11 +79,19 @@ private:
       ros::requestShutdown();
       return;
     }
+    if (controllers_->lockstep())
+    {
+      guest_ = diffbot_msgs::LockstepHost::ofProcess().join(queue_, [this] { controllers_->flushCommands(); });
+    }
     thread_ = std::thread([this] {
       pthread_setname_np(pthread_self(), kThreadName);  // top -H and perf name it
       diffbot_msgs::CallbackWait wait(queue_, controllers_->lockstep() ? kLockstepLook : 0.0, kCallbackWait);
       while (!stop_ && ros::ok())
       {
+        if (guest_ && guest_->lend())
+        {
+          continue;  // a simulator nodelet's thread served the queue meanwhile; ours again now
+        }
         wait.callAvailable();
         controllers_->flushCommands();  // every callback queued is served: send what is held
       }
@@ -82,6 +100,7 @@ private:
 
   ros::CallbackQueue queue_;  ///< serves every callback of the controllers; outlives them
   std::unique_ptr<ControllerGroup> controllers_;
+  std::unique_ptr<diffbot_msgs::LockstepHost::Guest> guest_;  ///< in lockstep: lent to a simulator nodelet's thread
   std::atomic<bool> stop_{ false };
   std::thread thread_;
 };

@@ -61,10 +61,10 @@ RobotOutputs readOutputs(ParamReader& reader)
 }
 }  // namespace
 
-SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool look_for_commands)
+SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool in_manager)
   : nh_(nh)
   , private_nh_(private_nh)
-  , command_wait_(queue_, look_for_commands ? kLockstepCommandLook : 0.0, kLockstepPoll)
+  , command_wait_(queue_, in_manager ? kLockstepCommandLook : 0.0, kLockstepPoll)
   , diagnostics_(nh, private_nh)
 {
   nh_.setCallbackQueue(&queue_);
@@ -137,6 +137,10 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, b
     // that tick's time (nothing else would be published until its command came).
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", kOutputQueue, settings.lockstep);
   }
+  if (in_manager && settings.lockstep && publish_clock_)
+  {
+    host_ = &diffbot_msgs::LockstepHost::ofProcess();
+  }
 
   ROS_INFO("diffbot_sim: r=%.4f m, L=%.4f m, m=%.3f kg, J=%.3g kg m^2, acceleration bound 2F_max/m %.2f m/s^2 "
            "(%.2f with the wheel inertia); physics %.0f Hz, odom %.0f Hz, realtime_factor %g%s; %s",
@@ -187,6 +191,7 @@ void SimNode::waitForLockstepCommands()
   const ros::WallTime begin = ros::WallTime::now();
   // At full speed (in a nodelet manager) the commands come within a round trip: looked for first.
   const bool full_speed = !(pacing() > 0.0);
+  host(full_speed);
   for (const auto& robot : robots_)
   {
     robot->beginLockstepWait(tick);
@@ -217,7 +222,15 @@ void SimNode::waitForLockstepCommands()
       }
       if (full_speed)
       {
-        command_wait_.callAvailable();
+        // The guests first: in a manager the commands come from their callbacks, on this thread.
+        if (hosting_ && host_->serveGuests())
+        {
+          queue_.callAvailable(ros::WallDuration(0.0));
+        }
+        else
+        {
+          command_wait_.callAvailable();
+        }
       }
       else
       {
@@ -269,6 +282,23 @@ int SimNode::runFollower()
     }
   }
   return 0;
+}
+
+void SimNode::host(bool on)
+{
+  if (host_ == nullptr || on == hosting_)
+  {
+    return;
+  }
+  if (on)
+  {
+    hosting_ = host_->open(this);  // false: another simulator of the manager hosts
+  }
+  else
+  {
+    host_->close(this);
+    hosting_ = false;
+  }
 }
 
 double SimNode::pacing() const
@@ -332,6 +362,7 @@ int SimNode::run()
       }
     }
   }
+  host(false);  // the guests' threads take their queues back
   return 0;
 }
 

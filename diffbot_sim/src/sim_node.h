@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <diffbot_msgs/callback_wait.h>
+#include <diffbot_msgs/lockstep_host.h>
 
 #include "sim_robot.h"
 
@@ -46,13 +47,14 @@ public:
    * \param private_nh private node handle (~odom_frame, ~base_frame, ~publish_clock, ~publish_tf,
    *        ~robots, ~robot_prefix, ~left_wheel_joint, ~right_wheel_joint, ~pose_covariance_diagonal,
    *        ~twist_covariance_diagonal, ~initial_x, ~initial_y, ~initial_yaw)
-   * \param look_for_commands lockstep at full speed: look for the tick's commands for a while
-   *        before sleeping (diffbot_msgs/callback_wait.h); true in a nodelet manager, where the
-   *        controllers' commands come from a thread of the same process within a round trip;
-   *        false in a process of its own, where roscpp's threads carry them and a looking thread
-   *        would only take their core
+   * \param in_manager true in a nodelet manager: in lockstep at full speed the thread that runs
+   *        run() serves the queues of the manager's controller nodelets in lockstep while it waits
+   *        for their commands (diffbot_msgs/lockstep_host.h), and looks for the tick's commands
+   *        for a while before sleeping (diffbot_msgs/callback_wait.h); false in a process of its
+   *        own, where roscpp's threads carry the commands and a looking thread would only take
+   *        their core
    */
-  SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool look_for_commands = false);
+  SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool in_manager = false);
 
   /// \brief True when the parameters were valid and the node is ready to run.
   bool configured() const { return !robots_.empty(); }
@@ -73,6 +75,8 @@ private:
   /// One period: physics and watchdog of every robot, publication, diagnostics.
   void simulatePeriod();
 
+  /// Lockstep in a nodelet manager: serve the guests (the controller nodelets) from here on, or stop.
+  void host(bool on);
   /// \brief The realtime_factor to pace the next period at [-] (0: as fast as possible): the
   ///        parameter's, but at most 1 in lockstep while no robot has a commander.
   double pacing() const;
@@ -95,6 +99,8 @@ private:
   double time_offset_ = 0.0;   ///< sim time of the follower's start on the leader's clock [s]
   std::atomic<bool> stop_{ false };
   diffbot_msgs::CallbackWait command_wait_;  ///< lockstep at full speed: looks (if asked), then sleeps
+  diffbot_msgs::LockstepHost* host_ = nullptr;  ///< in a nodelet manager in lockstep: the process's host
+  bool hosting_ = false;                        ///< host_ is open for this node: its waits serve the guests
 
   diagnostic_updater::Updater diagnostics_;
 };
