@@ -178,7 +178,9 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   {
     command_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize, params.lockstep);
   }
-  state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize);
+  // Built and published only while someone listens (diffbot_msgs/subscriber_count.h): every tick.
+  state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize,
+                                                            state_listeners_.onConnect(), state_listeners_.onDisconnect());
   action_goal_pub_ = nh_.advertise<diffbot_msgs::GoToPoseActionGoal>("go_to_pose/goal", kQueueSize);
   current_goal_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("current_goal", 1, true);
 
@@ -600,6 +602,19 @@ void PostureController::publishResult(const TickResult& result)
     sendCommand(result.command, stamp);
   }
 
+  if (state_listeners_.any())
+  {
+    publishState(result, stamp);
+  }
+
+  if (result.feedback_due && active_ && active_->id == result.goal_id)
+  {
+    active_->goal.feedback(result.errors, result.robot, stamp, odom_frame_);
+  }
+}
+
+void PostureController::publishState(const TickResult& result, const ros::Time& stamp)
+{
   auto state = boost::make_shared<diffbot_msgs::ControllerState>();
   state->header.stamp = stamp;
   state->header.frame_id = odom_frame_;
@@ -628,11 +643,6 @@ void PostureController::publishResult(const TickResult& result)
     state->wheel_left = result.command.wheels.left;
   }
   state_pub_.publish(state);
-
-  if (result.feedback_due && active_ && active_->id == result.goal_id)
-  {
-    active_->goal.feedback(result.errors, result.robot, stamp, odom_frame_);
-  }
 }
 
 void PostureController::commandDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status)

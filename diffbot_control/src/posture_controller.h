@@ -6,6 +6,7 @@
 #include <diagnostic_updater/update_functions.h>
 #include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/WheelVelocities.h>
+#include <diffbot_msgs/subscriber_count.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -172,6 +173,8 @@ private:
   void periodicOutputs(const ros::Time& now);
   /// Logs, ends goals, publishes the command, controller_state and feedback of one tick's result.
   void publishResult(const TickResult& result);
+  /// controller_state of a tick (called while it has listeners).
+  void publishState(const TickResult& result, const ros::Time& stamp);
   /// Diagnostic task: the controller status (ERROR on ODOM_TIMEOUT) and the odometry age.
   void statusDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
   /// Diagnostic task: the command rate while commands are due (driving, or every tick in lockstep).
@@ -195,6 +198,7 @@ private:
 
   ros::Publisher command_pub_;      ///< wheel_cmd or cmd_vel (~output)
   ros::Publisher state_pub_;
+  diffbot_msgs::SubscriberCount state_listeners_;  ///< controller_state is built only while this is nonzero
   ros::Publisher action_goal_pub_;  ///< go_to_pose/goal: the topic goals, forwarded
   ros::Publisher current_goal_pub_; ///< current_goal (latched): the goal accepted last, in odom, as move_base's
   ros::Subscriber odom_sub_;

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <actionlib/server/action_server.h>
+#include <actionlib_msgs/GoalStatusArray.h>
+#include <diffbot_msgs/subscriber_count.h>
 #include <ros/ros.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
@@ -15,6 +17,8 @@ constexpr double kActionlibDefaultStatusRate = 5.0;
 constexpr char kStatusRateKey[] = "actionlib_status_frequency";
 /// actionlib's older, deprecated name of it, read first in the action's own namespace.
 constexpr char kDeprecatedStatusRateKey[] = "status_frequency";
+/// Queue of the status publication [messages]: actionlib's advertisement (the first) sets it.
+constexpr uint32_t kStatusQueue = 50;
 
 /**
  * \brief An actionlib::ActionServer whose status topic is published from the controller's ticks
@@ -27,6 +31,10 @@ constexpr char kDeprecatedStatusRateKey[] = "status_frequency";
  * calls publishStatusAt() at every control tick; the status goes out on the first tick at or after
  * each 1 / rate. Where the deprecated `status_frequency` is set in the action's namespace,
  * actionlib's own timer is left to publish, as it would.
+ *
+ * A status due while nobody subscribes to it is left out (actionlib latches the topic, so each
+ * publish costs a serialisation even for nobody; a fleet of 100 has 200 status topics), and the
+ * first tick after a subscriber has come publishes a fresh one.
  */
 template <class Action>
 class TickedActionServer : public actionlib::ActionServer<Action>
@@ -78,6 +86,10 @@ public:
       action_nh_.deleteParam(kStatusRateKey);
     }
     status_period_ = ros::Duration(1.0 / rate);
+    // The same publication as actionlib's (one per topic in a process), with callbacks that count
+    // its subscribers: the status is latched, so each publish serialises it even for nobody.
+    status_watch_ = action_nh_.advertise<actionlib_msgs::GoalStatusArray>(
+        "status", kStatusQueue, listeners_.onConnect(), listeners_.onDisconnect(), ros::VoidConstPtr(), true);
   }
 
   /**
@@ -97,8 +109,19 @@ public:
     }
     if (last_status_.isZero() || now >= last_status_ + status_period_)
     {
-      publishStatus();
       last_status_ = now;
+      skipped_ = !listeners_.any();
+      if (!skipped_)
+      {
+        publishStatus();
+      }
+    }
+    else if (skipped_ && listeners_.any())
+    {
+      // A listener came since the last status was left out: a fresh one now, and 1 / rate from it.
+      skipped_ = false;
+      last_status_ = now;
+      publishStatus();
     }
   }
 
@@ -108,7 +131,10 @@ private:
 
   ros::NodeHandle action_nh_;  ///< the action's namespace, where actionlib reads its keys
   ros::Duration status_period_;  ///< 1 / rate while this class publishes the status, else zero [s]
-  ros::Time last_status_;        ///< the tick of the last status published [ROS time]
+  ros::Time last_status_;        ///< the tick the status was last due at [ROS time]
+  diffbot_msgs::SubscriberCount listeners_;  ///< subscribers of the status topic
+  ros::Publisher status_watch_;              ///< the status publication, with listeners_'s callbacks
+  bool skipped_ = false;                     ///< the status last due was left out: nobody listened
 };
 
 }  // namespace diffbot_control

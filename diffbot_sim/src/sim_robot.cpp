@@ -45,7 +45,8 @@ SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSetti
   // Latched in lockstep: a controller whose odom connection comes up while the simulator waits at
   // a tick gets that tick's odometry, computes the command and the simulation goes on.
   odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", kOutputQueue, settings.lockstep);
-  joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", kOutputQueue);
+  joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", kOutputQueue, joint_listeners_.onConnect(),
+                                                            joint_listeners_.onDisconnect());
 
   const std::string diagnostic_prefix = names_.label.empty() ? "" : names_.label + " ";
   expected_odom_rate_ = settings.odom_rate;
@@ -279,9 +280,9 @@ void SimRobot::publishOdometry(const ros::Time& stamp, geometry_msgs::TransformS
 void SimRobot::publishJointStates(const ros::Time& stamp)
 {
   const ModelState& s = simulator_.model().state();
-  if (joint_state_pub_.getNumSubscribers() == 0)
+  if (!joint_listeners_.any())
   {
-    return;  // nobody listens (a fleet without robot_state_publisher): spare the allocations
+    return;  // nobody listens (a fleet without robot_state_publisher): spare the message and the lookup
   }
   const WheelSpeeds speeds = simulator_.model().wheelSpeeds();
   const WheelSpeeds forces = simulator_.model().tractionForces();

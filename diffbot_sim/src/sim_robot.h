@@ -4,6 +4,7 @@
 #include <diagnostic_updater/publisher.h>
 #include <diffbot_msgs/SetPose.h>
 #include <diffbot_msgs/WheelVelocities.h>
+#include <diffbot_msgs/subscriber_count.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
@@ -140,6 +141,7 @@ private:
   ros::ServiceServer set_pose_srv_;
   ros::Publisher odom_pub_;
   ros::Publisher joint_state_pub_;
+  diffbot_msgs::SubscriberCount joint_listeners_;  ///< joint_states is built only while this is nonzero
 
   bool watchdog_was_active_ = true;
   ros::Time last_command_stamp_;  ///< header stamp of the last accepted wheel_cmd [sim time]
