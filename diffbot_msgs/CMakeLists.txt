@@ -43,8 +43,8 @@ catkin_package(
   std_msgs
 )
 
+include_directories(include ${catkin_INCLUDE_DIRS})
 add_library(${PROJECT_NAME}_lockstep src/lockstep_host.cpp)
-target_include_directories(${PROJECT_NAME}_lockstep PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_lockstep ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_lockstep PRIVATE -Wall -Wextra)
 add_dependencies(${PROJECT_NAME}_lockstep ${catkin_EXPORTED_TARGETS})
@@ -61,7 +61,6 @@ install(DIRECTORY include/${PROJECT_NAME}/
 
 if(CATKIN_ENABLE_TESTING)
   # The ROS-free helpers of include/diffbot_msgs/planar.h (no ROS master).
-  include_directories(include)
   catkin_add_gtest(test_planar test/test_planar.cpp)
   # The lockstep host: which thread serves a guest's callback queue, and when (no ROS master).
   catkin_add_gtest(test_lockstep_host test/test_lockstep_host.cpp)
@@ -69,12 +68,11 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_lockstep_host ${PROJECT_NAME}_lockstep GTest::gtest_main)
   endif()
   # ParamReader on the keys of YAML documents, typed as rosparam types them (no ROS master).
-  find_package(roscpp REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)
   catkin_add_gtest(test_yaml_params test/test_yaml_params.cpp)
   if(TARGET test_yaml_params)
-    target_include_directories(test_yaml_params PRIVATE ${roscpp_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIRS})
-    target_link_libraries(test_yaml_params ${roscpp_LIBRARIES} ${YAML_CPP_LIBRARIES} GTest::gtest_main)
+    target_include_directories(test_yaml_params PRIVATE ${YAML_CPP_INCLUDE_DIRS})
+    target_link_libraries(test_yaml_params ${catkin_LIBRARIES} ${YAML_CPP_LIBRARIES} GTest::gtest_main)
   endif()
 endif()

@@ -99,7 +99,7 @@ add_executable(lockstep_bound src/tools/lockstep_bound.cpp)
 target_link_libraries(lockstep_bound ${catkin_LIBRARIES})
 add_dependencies(lockstep_bound ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_robot_file ping_pong rtf_meter lockstep_bound
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_robot_file lockstep_bound ping_pong rtf_meter
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

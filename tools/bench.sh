@@ -2,7 +2,8 @@
 # Benchmarks, printed as one table and written to results/bench.csv (name,value,unit):
 #   model step and simulated second (Google Benchmark, one core), roscpp ping-pong round trip,
 #   real-time factor of the simulator alone and with the controller in its own process or as
-#   nodelets in one manager (paced and lockstep), peak memory of each node, fleets of 1, 10 and 100
+#   nodelets in one manager (paced and lockstep), the bound of the lockstep rows (lockstep_bound:
+#   their messages alone), peak memory of each node, fleets of 1, 10 and 100
 #   robots (RTF, wall time per simulated second, CPU), a fleet of 100 sent to goals, the
 #   four-point experiment end to end, and the sweep's batch engine (runs and simulated
 #   robot-seconds per wall second, on 1 and 2 threads) and tune on the heavy robot (its wall time).
@@ -117,6 +118,42 @@ rtf_row "RTF sim + controller (nodelets) lockstep" b_nlock diffbot.launch nodele
   realtime_factor:=0 visualisation:=false
 row "peak memory nodelet manager with sim + controller (VmHWM)" "$(cat "$out/bench_peak_b_nlock_manager")" kB
 
+# 3b. The bound of the lockstep rows: lockstep_bound carries the contract's messages of a period
+#     (odometry twice, /clock and /tf twice, a command per robot) with no model, no law and no
+#     other topic, on sim time as the launch files run it. Its RTF is what roscpp alone allows.
+bound_row() {  # name, lockstep_bound args...
+  local name=$1 r; shift
+  r=$(rosrun diffbot_sim lockstep_bound --seconds "$window" "$@" 2>&1) || fail "$name: $r"
+  row "$name" "$(echo "$r" | sed -E 's/.*RTF ([0-9.e+]+).*/\1/')" x
+}
+rosparam set /use_sim_time true
+rosrun diffbot_sim lockstep_bound --role controller --tf-listener >/dev/null 2>&1 & bound_ctl=$!; pids+=($bound_ctl)
+bound_row "bound (lockstep_bound): two processes, TF to the controller" --role sim
+kill -INT $bound_ctl 2>/dev/null; wait $bound_ctl 2>/dev/null
+rosrun diffbot_sim lockstep_bound --role controller >/dev/null 2>&1 & bound_ctl=$!; pids+=($bound_ctl)
+bound_row "bound (lockstep_bound): two processes" --role sim
+kill -INT $bound_ctl 2>/dev/null; wait $bound_ctl 2>/dev/null
+# With joint_states, and the real robot_state_publisher and path_publisher on its robot_0 topics.
+"$root/diffbot_description/scripts/diffbot_description.py" >"$out/bench_bound_robot.urdf" || fail "the robot description"
+rosparam set -t "$out/bench_bound_robot.urdf" /robot_0/robot_description
+rosrun diffbot_sim lockstep_bound --role controller --tf-listener >/dev/null 2>&1 & bound_ctl=$!; pids+=($bound_ctl)
+ROS_NAMESPACE=robot_0 rosrun robot_state_publisher robot_state_publisher >/dev/null 2>&1 & bound_rsp=$!; pids+=($bound_rsp)
+ROS_NAMESPACE=robot_0 rosrun diffbot_bringup path_publisher >/dev/null 2>&1 & bound_path=$!; pids+=($bound_path)
+for _ in $(seq 100); do
+  rostopic info /robot_0/joint_states 2>/dev/null | grep -q "robot_state_publisher" &&
+    rostopic info /robot_0/odom 2>/dev/null | grep -q "path_publisher" && break
+  sleep 0.1
+done
+bound_row "bound (lockstep_bound): two processes with rsp and path_publisher" --role sim --joint-states
+kill -INT $bound_ctl $bound_rsp $bound_path 2>/dev/null; wait $bound_ctl $bound_rsp $bound_path 2>/dev/null
+bound_row "bound (lockstep_bound): one robot, two threads of a manager" --robots 1 --threads 2
+bound_row "bound (lockstep_bound): one robot, one thread" --robots 1 --threads 1
+bound_row "bound (lockstep_bound): fleet of 10, one thread" --robots 10 --threads 1
+bound_row "bound (lockstep_bound): fleet of $big, two threads" --robots "$big" --threads 2
+bound_row "bound (lockstep_bound): fleet of $big, one thread" --robots "$big" --threads 1
+bound_row "bound (lockstep_bound): fleet of $big, one message per period (not the contract)" --robots "$big" --batched
+rosparam delete /use_sim_time >/dev/null 2>&1
+
 # 4. Fleets: N robots in one simulator and one controller group (fleet.launch), no goals: the
 #    steady cost. RTF, wall time per simulated second and CPU (all processes of the fleet, in % of
 #    one core) over the same window.
@@ -230,4 +267,4 @@ row "tune (heavy, default grid): p95 to reach, tuned" "$(echo "$r" | sed -E 's/.
 row "tune (heavy, default grid): p95 to reach, shipped" "$(echo "$r" | sed -E 's/.*\(shipped ([0-9.]+) s,.*/\1/')" s
 rows=$(($(wc -l <"$csv") - 1))
 echo "bench: $rows rows"
-[ "$rows" -ge 67 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
+[ "$rows" -ge 76 ] && ! grep -q ',nan,' "$csv" || fail "table incomplete"
