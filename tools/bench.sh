@@ -126,17 +126,20 @@ bound_row() {  # name, lockstep_bound args...
   r=$(rosrun diffbot_sim lockstep_bound --seconds "$window" "$@" 2>&1) || fail "$name: $r"
   row "$name" "$(echo "$r" | sed -E 's/.*RTF ([0-9.e+]+).*/\1/')" x
 }
+# bound_processes_row <name> <controller's args> <simulator's args...>: the two sides in two processes.
+bound_processes_row() {
+  local name=$1 ctl_args=$2 ctl; shift 2
+  # shellcheck disable=SC2086  # the controller's args are words
+  rosrun diffbot_sim lockstep_bound --role controller $ctl_args >/dev/null 2>&1 & ctl=$!; pids+=($ctl)
+  bound_row "$name" --role sim "$@"
+  kill -INT $ctl 2>/dev/null; wait $ctl 2>/dev/null
+}
 rosparam set /use_sim_time true
-rosrun diffbot_sim lockstep_bound --role controller --tf-listener >/dev/null 2>&1 & bound_ctl=$!; pids+=($bound_ctl)
-bound_row "bound (lockstep_bound): two processes, TF to the controller" --role sim
-kill -INT $bound_ctl 2>/dev/null; wait $bound_ctl 2>/dev/null
-rosrun diffbot_sim lockstep_bound --role controller >/dev/null 2>&1 & bound_ctl=$!; pids+=($bound_ctl)
-bound_row "bound (lockstep_bound): two processes" --role sim
-kill -INT $bound_ctl 2>/dev/null; wait $bound_ctl 2>/dev/null
+bound_processes_row "bound (lockstep_bound): two processes, TF to the controller" --tf-listener
+bound_processes_row "bound (lockstep_bound): two processes" ""
 # With joint_states, and the real robot_state_publisher and path_publisher on its robot_0 topics.
 "$root/diffbot_description/scripts/diffbot_description.py" >"$out/bench_bound_robot.urdf" || fail "the robot description"
 rosparam set -t "$out/bench_bound_robot.urdf" /robot_0/robot_description
-rosrun diffbot_sim lockstep_bound --role controller --tf-listener >/dev/null 2>&1 & bound_ctl=$!; pids+=($bound_ctl)
 ROS_NAMESPACE=robot_0 rosrun robot_state_publisher robot_state_publisher >/dev/null 2>&1 & bound_rsp=$!; pids+=($bound_rsp)
 ROS_NAMESPACE=robot_0 rosrun diffbot_bringup path_publisher >/dev/null 2>&1 & bound_path=$!; pids+=($bound_path)
 for _ in $(seq 100); do
@@ -144,8 +147,8 @@ for _ in $(seq 100); do
     rostopic info /robot_0/odom 2>/dev/null | grep -q "path_publisher" && break
   sleep 0.1
 done
-bound_row "bound (lockstep_bound): two processes with rsp and path_publisher" --role sim --joint-states
-kill -INT $bound_ctl $bound_rsp $bound_path 2>/dev/null; wait $bound_ctl $bound_rsp $bound_path 2>/dev/null
+bound_processes_row "bound (lockstep_bound): two processes with rsp and path_publisher" --tf-listener --joint-states
+kill -INT $bound_rsp $bound_path 2>/dev/null; wait $bound_rsp $bound_path 2>/dev/null
 bound_row "bound (lockstep_bound): one robot, two threads of a manager" --robots 1 --threads 2
 bound_row "bound (lockstep_bound): one robot, one thread" --robots 1 --threads 1
 bound_row "bound (lockstep_bound): fleet of 10, one thread" --robots 10 --threads 1

@@ -42,6 +42,8 @@
 #include <thread>
 #include <vector>
 
+#include "wall_time_args.h"
+
 namespace
 {
 constexpr int64_t kControlPeriodNs = 20000000;  ///< control period at control_rate 50 Hz [ns]
@@ -105,7 +107,7 @@ public:
     if (options.tf_listener)
     {
       subs_.push_back(nh_.subscribe<tf2_msgs::TFMessage>(
-          "/tf", kQueue, [this](const tf2_msgs::TFMessage::ConstPtr& m) { transforms_ += m->transforms.size(); },
+          "/tf", kQueue, [](const tf2_msgs::TFMessage::ConstPtr&) {},  // taken, no work: the bound
           ros::VoidConstPtr(), hints));
     }
     for (int i = 0; i < options.robots; ++i)
@@ -152,7 +154,6 @@ private:
   ros::NodeHandle nh_;
   std::vector<ros::Publisher> cmd_pubs_;
   std::vector<ros::Subscriber> subs_;
-  size_t transforms_ = 0;  ///< received on /tf [-]
 };
 
 /// The simulator's side: publishes the ticks and waits for every robot's command of each control tick.
@@ -340,26 +341,29 @@ int measure(Sim& sim, const Options& options, const std::function<void()>& pump)
     std::fprintf(stderr, "lockstep_bound: the links did not connect within %.0f s\n", kConnectTimeout);
     return 1;
   }
-  const ros::WallTime warm_end = ros::WallTime::now() + ros::WallDuration(kWarmup);
-  while (ros::WallTime::now() < warm_end)
-  {
-    if (!sim.period(pump))
+  // Control periods until `seconds` of wall time have passed; -1 when commands went missing.
+  const auto run = [&sim, &pump](double seconds) -> int64_t {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+    int64_t periods = 0;
+    for (; ros::WallTime::now() < end; ++periods)
     {
-      std::fprintf(stderr, "lockstep_bound: commands missing for %.0f s\n", kConnectTimeout);
-      return 1;
+      if (!sim.period(pump))
+      {
+        std::fprintf(stderr, "lockstep_bound: commands missing for %.0f s\n", kConnectTimeout);
+        return -1;
+      }
     }
+    return periods;
+  };
+  if (run(kWarmup) < 0)
+  {
+    return 1;
   }
   const ros::WallTime start = ros::WallTime::now();
-  const ros::WallTime end = start + ros::WallDuration(options.seconds);
-  int64_t periods = 0;
-  while (ros::WallTime::now() < end)
+  const int64_t periods = run(options.seconds);
+  if (periods < 0)
   {
-    if (!sim.period(pump))
-    {
-      std::fprintf(stderr, "lockstep_bound: commands missing for %.0f s\n", kConnectTimeout);
-      return 1;
-    }
-    ++periods;
+    return 1;
   }
   const double wall = (ros::WallTime::now() - start).toSec();
   const double rtf = static_cast<double>(periods) * kControlPeriodNs / kNsPerS / wall;
@@ -367,8 +371,8 @@ int measure(Sim& sim, const Options& options, const std::function<void()>& pump)
   std::printf("lockstep_bound: %d robots, %s, %s%s%s: %lld periods in %.2f s wall: RTF %.3g (%.3g us per robot and "
               "period)\n",
               options.robots, options.batched ? "batched topics" : "per-robot topics", arrangement,
-              options.joint_states ? ", joint_states" : "", options.tf_listener ? ", /tf to the controller" : "", static_cast<long long>(periods), wall, rtf,
-              wall * kUsPerS / static_cast<double>(periods) / options.robots);
+              options.joint_states ? ", joint_states" : "", options.tf_listener ? ", /tf to the controller" : "",
+              static_cast<long long>(periods), wall, rtf, wall * kUsPerS / static_cast<double>(periods) / options.robots);
   return 0;
 }
 
@@ -429,16 +433,12 @@ bool parse(int argc, char** argv, Options* options)
 
 int main(int argc, char** argv)
 {
-  std::vector<char*> args(argv, argv + argc);
-  std::string wall_time_remap = std::string("/use_sim_time:=") + kWallTimeKey;
-  if (std::find_if(argv, argv + argc, [](const char* a) { return std::strcmp(a, "--wall-time") == 0; }) != argv + argc)
-  {
-    args.push_back(wall_time_remap.data());
-  }
-  int ros_argc = static_cast<int>(args.size());
-  ros::init(ros_argc, args.data(), "lockstep_bound", ros::init_options::AnonymousName);
+  const bool wall_time =
+      std::find_if(argv, argv + argc, [](const char* a) { return std::strcmp(a, "--wall-time") == 0; }) != argv + argc;
+  diffbot_sim::WallTimeArgs args(argc, argv, kWallTimeKey, wall_time);
+  ros::init(args.argc(), args.argv(), "lockstep_bound", ros::init_options::AnonymousName);
   Options options;
-  if (!parse(ros_argc, args.data(), &options))
+  if (!parse(args.argc(), args.argv(), &options))
   {
     std::fprintf(stderr,
                  "usage: lockstep_bound [--robots N>=1] [--seconds S>0] [--threads 1|2] [--batched] [--joint-states] "

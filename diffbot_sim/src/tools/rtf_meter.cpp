@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "wall_time_args.h"
+
 namespace
 {
 constexpr double kDefaultWindow = 5.0;   ///< measurement window [s, wall]
@@ -66,24 +68,20 @@ std::optional<Sample> sampleClock(ros::NodeHandle& nh, double timeout)
 
 int main(int argc, char** argv)
 {
-  // Wall time whatever /use_sim_time says (the launch files set it true): with sim time roscpp
-  // would subscribe this node to /clock for its own clock, every message of it, all the time.
-  std::vector<char*> args(argv, argv + argc);
-  std::string wall_time_remap = std::string("/use_sim_time:=") + kWallTimeKey;
-  args.push_back(wall_time_remap.data());
-  int ros_argc = static_cast<int>(args.size());
-  ros::init(ros_argc, args.data(), "rtf_meter", ros::init_options::AnonymousName);
+  // Wall time whatever /use_sim_time says (the launch files set it true).
+  diffbot_sim::WallTimeArgs args(argc, argv, kWallTimeKey);
+  ros::init(args.argc(), args.argv(), "rtf_meter", ros::init_options::AnonymousName);
   bool continuous = false;
   std::vector<double> numbers;
-  for (int i = 1; i < ros_argc; ++i)
+  for (int i = 1; i < args.argc(); ++i)
   {
-    if (std::strcmp(args[i], "--continuous") == 0)
+    if (std::strcmp(args.argv()[i], "--continuous") == 0)
     {
       continuous = true;
     }
     else
     {
-      numbers.push_back(std::stod(args[i]));
+      numbers.push_back(std::stod(args.argv()[i]));
     }
   }
   const double window = numbers.size() > 0 ? numbers[0] : kDefaultWindow;
