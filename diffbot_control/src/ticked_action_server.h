@@ -33,8 +33,9 @@ constexpr uint32_t kStatusQueue = 50;
  * actionlib's own timer is left to publish, as it would.
  *
  * A status due while nobody subscribes to it is left out (actionlib latches the topic, so each
- * publish costs a serialisation even for nobody; a fleet of 100 has 200 status topics), and the
- * first tick after a subscriber has come publishes a fresh one.
+ * publish costs a serialisation even for nobody; a fleet of 100 has 200 status topics): a new
+ * subscriber gets the last status published as latched, and the next one at the next due tick,
+ * within 1 / rate.
  */
 template <class Action>
 class TickedActionServer : public actionlib::ActionServer<Action>
@@ -109,19 +110,11 @@ public:
     }
     if (last_status_.isZero() || now >= last_status_ + status_period_)
     {
-      last_status_ = now;
-      skipped_ = !listeners_.any();
-      if (!skipped_)
+      last_status_ = now;  // due: published only to a listener, at actionlib's cadence either way
+      if (listeners_.any())
       {
         publishStatus();
       }
-    }
-    else if (skipped_ && listeners_.any())
-    {
-      // A listener came since the last status was left out: a fresh one now, and 1 / rate from it.
-      skipped_ = false;
-      last_status_ = now;
-      publishStatus();
     }
   }
 
@@ -134,7 +127,6 @@ private:
   ros::Time last_status_;        ///< the tick the status was last due at [ROS time]
   diffbot_msgs::SubscriberCount listeners_;  ///< subscribers of the status topic
   ros::Publisher status_watch_;              ///< the status publication, with listeners_'s callbacks
-  bool skipped_ = false;                     ///< the status last due was left out: nobody listened
 };
 
 }  // namespace diffbot_control
