@@ -67,6 +67,11 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET test_lockstep_host)
     target_link_libraries(test_lockstep_host ${PROJECT_NAME}_lockstep GTest::gtest_main)
   endif()
+  # LatchedPublisher: what a subscriber that connects late gets (rostest: a master, one process).
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_latched_publisher test/latched_publisher.test test/test_latched_publisher.cpp)
+  target_link_libraries(test_latched_publisher ${catkin_LIBRARIES})
+  add_dependencies(test_latched_publisher ${catkin_EXPORTED_TARGETS})
   # ParamReader on the keys of YAML documents, typed as rosparam types them (no ROS master).
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)

@@ -15,6 +15,7 @@
   <build_export_depend>xmlrpcpp</build_export_depend>
   <build_export_depend>yaml-cpp</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
+  <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>yaml-cpp</test_depend>
 </package>

@@ -176,7 +176,10 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   }
   else
   {
-    command_pub_ = nh_.advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize, params.lockstep);
+    // By our own latch (diffbot_msgs/latched_publisher.h): roscpp's would serialise every command
+    // even for a simulator in the same process.
+    wheel_cmd_pub_.advertise(nh_, "wheel_cmd", kOutputQueueSize, params.lockstep);
+    command_pub_ = wheel_cmd_pub_.publisher();
   }
   // Built and published only while someone listens (diffbot_msgs/subscriber_count.h): every tick.
   state_pub_ = nh_.advertise<diffbot_msgs::ControllerState>("controller_state", kOutputQueueSize,
@@ -497,14 +500,14 @@ void PostureController::sendCommand(const WheelCommand& command, const ros::Time
     {
       if (held_command_)
       {
-        command_pub_.publish(held_command_);  // a second tick before the owner's flush: in order
+        wheel_cmd_pub_.publish(held_command_);  // a second tick before the owner's flush: in order
       }
       held_command_ = msg;  // the owner sends it with the group's (flushCommand)
       command_held_();
     }
     else
     {
-      command_pub_.publish(msg);
+      wheel_cmd_pub_.publish(msg);
     }
   }
   command_frequency_->tick();
@@ -533,7 +536,7 @@ bool PostureController::flushCommand()
   {
     return false;
   }
-  command_pub_.publish(held_command_);
+  wheel_cmd_pub_.publish(held_command_);
   held_command_.reset();
   return true;
 }

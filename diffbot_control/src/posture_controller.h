@@ -6,6 +6,7 @@
 #include <diagnostic_updater/update_functions.h>
 #include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/WheelVelocities.h>
+#include <diffbot_msgs/latched_publisher.h>
 #include <diffbot_msgs/subscriber_count.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -197,6 +198,7 @@ private:
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
 
   ros::Publisher command_pub_;      ///< wheel_cmd or cmd_vel (~output)
+  diffbot_msgs::LatchedPublisher<diffbot_msgs::WheelVelocities> wheel_cmd_pub_;  ///< command_pub_ for wheel_cmd
   ros::Publisher state_pub_;
   diffbot_msgs::SubscriberCount state_listeners_;  ///< controller_state is built only while this is nonzero
   ros::Publisher action_goal_pub_;  ///< go_to_pose/goal: the topic goals, forwarded

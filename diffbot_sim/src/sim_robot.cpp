@@ -43,8 +43,10 @@ SimRobot::SimRobot(ros::NodeHandle nh, const ModelParams& params, const SimSetti
   reset_srv_ = nh_.advertiseService("reset", &SimRobot::resetService, this);
   set_pose_srv_ = nh_.advertiseService("set_pose", &SimRobot::setPoseService, this);
   // Latched in lockstep: a controller whose odom connection comes up while the simulator waits at
-  // a tick gets that tick's odometry, computes the command and the simulation goes on.
-  odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", kOutputQueue, settings.lockstep);
+  // a tick gets that tick's odometry, computes the command and the simulation goes on. By our own
+  // latch (diffbot_msgs/latched_publisher.h), which spares the serialising of every message that
+  // roscpp's latch costs a subscriber in the same process.
+  odom_pub_.advertise(nh_, "odom", kOutputQueue, settings.lockstep);
   joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", kOutputQueue, joint_listeners_.onConnect(),
                                                             joint_listeners_.onDisconnect());
 

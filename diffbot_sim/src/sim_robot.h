@@ -8,6 +8,8 @@
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
+#include <diffbot_msgs/latched_publisher.h>
+#include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 #include <std_srvs/Empty.h>
 
@@ -139,7 +141,7 @@ private:
   ros::Subscriber initial_pose_sub_;
   ros::ServiceServer reset_srv_;
   ros::ServiceServer set_pose_srv_;
-  ros::Publisher odom_pub_;
+  diffbot_msgs::LatchedPublisher<nav_msgs::Odometry> odom_pub_;  ///< latched in lockstep
   ros::Publisher joint_state_pub_;
   diffbot_msgs::SubscriberCount joint_listeners_;  ///< joint_states is built only while this is nonzero
 

@@ -6,10 +6,11 @@
 //    (9.77 us per robot and period)"
 //
 // Per control period (20 ms) the simulator publishes two odometry ticks (odom_rate 100 Hz), each
-// an Odometry per robot on robot_<i>/odom (latched, as in lockstep), one /tf message with every
-// robot's transform and /clock (latched); with --joint-states also a JointState per robot. The
-// controller answers the second tick's odometry of each robot with a WheelVelocities on
-// robot_<i>/wheel_cmd (latched), and the simulator passes the tick when it has every robot's.
+// an Odometry per robot on robot_<i>/odom (latched by diffbot_msgs/latched_publisher.h, as in
+// lockstep), one /tf message with every robot's transform and /clock (latched); with
+// --joint-states also a JointState per robot. The controller answers the second tick's odometry
+// of each robot with a WheelVelocities on robot_<i>/wheel_cmd (latched likewise), and the
+// simulator passes the tick when it has every robot's.
 // There is no model, no control law, no controller_state, no action, no diagnostics and no
 // parameter: what it measures is an upper bound of a real simulator and controller in the same
 // arrangement. The hot publications are advertised first, so roscpp's linear search of its
@@ -25,6 +26,7 @@
 //                 message (fleet_odom) and its commands in one (fleet_cmd), Float64MultiArray.
 
 #include <diffbot_msgs/WheelVelocities.h>
+#include <diffbot_msgs/latched_publisher.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
@@ -102,7 +104,8 @@ public:
     }
     for (int i = 0; i < options.robots; ++i)
     {
-      cmd_pubs_.push_back(nh_.advertise<diffbot_msgs::WheelVelocities>(robotTopic(i, "wheel_cmd"), kQueue, true));
+      wheel_pubs_.emplace_back();
+      wheel_pubs_.back().advertise(nh_, robotTopic(i, "wheel_cmd"), kQueue, true);
     }
     if (options.tf_listener)
     {
@@ -129,7 +132,7 @@ private:
     cmd->header.stamp = m.header.stamp;
     cmd->right = m.twist.twist.linear.x;
     cmd->left = m.twist.twist.angular.z;
-    cmd_pubs_[i].publish(cmd);
+    wheel_pubs_[i].publish(cmd);
   }
 
   void fleetOdom(const std_msgs::Float64MultiArray& m)
@@ -152,7 +155,8 @@ private:
   }
 
   ros::NodeHandle nh_;
-  std::vector<ros::Publisher> cmd_pubs_;
+  std::vector<ros::Publisher> cmd_pubs_;  ///< --batched: fleet_cmd
+  std::vector<diffbot_msgs::LatchedPublisher<diffbot_msgs::WheelVelocities>> wheel_pubs_;
   std::vector<ros::Subscriber> subs_;
 };
 
@@ -178,7 +182,9 @@ public:
     {
       for (int i = 0; i < n; ++i)
       {
-        odom_pubs_.push_back(nh_.advertise<nav_msgs::Odometry>(robotTopic(i, "odom"), kQueue, true));
+        robot_odom_pubs_.emplace_back();
+        robot_odom_pubs_.back().advertise(nh_, robotTopic(i, "odom"), kQueue, true);
+        odom_pubs_.push_back(robot_odom_pubs_.back().publisher());
       }
       for (int i = 0; i < n; ++i)
       {
@@ -291,7 +297,7 @@ private:
         odom->header.frame_id = frames_[i].first;
         odom->child_frame_id = frames_[i].second;
         odom->pose.pose.orientation.w = 1.0;
-        odom_pubs_[i].publish(odom);
+        robot_odom_pubs_[i].publish(odom);
       }
     }
     auto clock = boost::make_shared<rosgraph_msgs::Clock>();
@@ -322,7 +328,8 @@ private:
   Options options_;
   ros::CallbackQueue* queue_;
   ros::NodeHandle nh_;
-  std::vector<ros::Publisher> odom_pubs_;
+  std::vector<ros::Publisher> odom_pubs_;  ///< every odometry publication (fleet_odom or the robots')
+  std::vector<diffbot_msgs::LatchedPublisher<nav_msgs::Odometry>> robot_odom_pubs_;
   std::vector<ros::Publisher> joint_pubs_;
   std::vector<ros::Subscriber> subs_;
   std::vector<std::pair<std::string, std::string>> frames_;  ///< odom and base frame of each robot
