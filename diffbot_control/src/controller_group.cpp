@@ -25,6 +25,19 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
   // odometry (after it), and the thread that takes the odometry takes them in the same wake-up
   // instead of waking a second thread for every message.
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh, false /* spin_thread */);
+  if (params.output == OutputType::kWheelCmd)
+  {
+    // First, every robot's wheel_cmd: roscpp finds the publication of each publish by a linear
+    // search of the process's publications in the order they were first advertised, and the
+    // commands go out every control period while the rest of a controller's dozen (state, actions,
+    // reconfigure, diagnostics) seldom or never. A controller's own advertise of its wheel_cmd
+    // then joins this publication.
+    for (const std::string& robot : fleet)
+    {
+      command_places_.push_back(
+          ros::NodeHandle(nh, robot).advertise<diffbot_msgs::WheelVelocities>("wheel_cmd", kOutputQueueSize));
+    }
+  }
   if (fleet.empty())
   {
     controllers_.push_back(std::make_unique<PostureController>(nh, private_nh, params, tf_buffer_));

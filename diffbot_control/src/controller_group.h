@@ -72,6 +72,7 @@ private:
   ros::Timer timer_;
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::vector<ros::Publisher> command_places_;  ///< a fleet's wheel_cmd, advertised before the rest
   std::vector<std::unique_ptr<PostureController>> controllers_;
   std::size_t held_commands_ = 0;  ///< commands held since the last flush [-]
 };

@@ -304,8 +304,7 @@ void SimNode::host(bool on)
 double SimNode::pacing() const
 {
   const double requested = settings().realtime_factor;
-  if (!settings().lockstep ||
-      std::any_of(robots_.begin(), robots_.end(), [](const auto& robot) { return robot->hasCommander(); }))
+  if (!settings().lockstep || commanded_)
   {
     return requested;
   }
@@ -313,6 +312,13 @@ double SimNode::pacing() const
   // would flood the nodes still starting with simulated minutes of odometry at rest (backlogs
   // their start-up must then wade through). At most real time until a commander connects.
   return requested > 0.0 ? std::min(requested, kUncommandedRealtimeFactor) : kUncommandedRealtimeFactor;
+}
+
+void SimNode::updateCommanded(const ros::Time& tick)
+{
+  commanded_ =
+      std::any_of(robots_.begin(), robots_.end(), [&tick](const auto& robot) { return robot->hasCommandFor(tick); }) ||
+      std::any_of(robots_.begin(), robots_.end(), [](const auto& robot) { return robot->hasCommander(); });
 }
 
 int SimNode::run()
@@ -323,6 +329,7 @@ int SimNode::run()
   }
   const double period = 1.0 / settings().odom_rate;  // [s, sim]
   publish();  // t = 0: lets subscribers see the initial pose
+  updateCommanded(simStamp());
   ros::WallTime wall_start = ros::WallTime::now();
   double sim_start = robots_.front()->simulator().time();
   double realtime_factor = pacing();
@@ -333,6 +340,7 @@ int SimNode::run()
     if (settings().lockstep && robots_.front()->simulator().atControlTick())
     {
       waitForLockstepCommands();
+      updateCommanded(simStamp());
     }
     const double sim_now = robots_.front()->simulator().time();
     const double factor = pacing();

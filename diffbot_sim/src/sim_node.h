@@ -78,8 +78,14 @@ private:
   /// Lockstep in a nodelet manager: serve the guests (the controller nodelets) from here on, or stop.
   void host(bool on);
   /// \brief The realtime_factor to pace the next period at [-] (0: as fast as possible): the
-  ///        parameter's, but at most 1 in lockstep while no robot has a commander.
+  ///        parameter's, but at most 1 in lockstep while no robot had a commander at the last
+  ///        control tick (updateCommanded).
   double pacing() const;
+  /// \brief Lockstep: whether any robot has a commander, from the commands of `tick` where they
+  ///        came and else from roscpp. Once a control period: roscpp counts a subscription's
+  ///        publishers after a linear search of all the process's subscriptions (about 1,000 in a
+  ///        manager with a fleet of 100), and pacing() is asked at every odometry period.
+  void updateCommanded(const ros::Time& tick);
   /// Follower mode (~publish_clock false): advances whenever another node's /clock has moved on.
   int runFollower();
   /// Simulated time as a ROS stamp: the follower's offset plus the simulators' own time.
@@ -94,6 +100,7 @@ private:
 
   ros::Publisher clock_pub_;
   ros::Publisher tf_pub_;
+  bool commanded_ = false;     ///< lockstep: some robot had a commander at the last control tick
   bool publish_clock_ = true;  ///< false: follow another simulator's /clock (several processes)
   bool publish_tf_ = true;     ///< false: no odom -> base TF (an EKF publishes it)
   double time_offset_ = 0.0;   ///< sim time of the follower's start on the leader's clock [s]

@@ -237,7 +237,7 @@ bool SimRobot::commandedFor(const ros::Time& tick) const
 {
   // Not "or no command yet": a simulator that ran free until the first command would run ahead of
   // a controller still starting, whose commands would then all be stale, and never wait at all.
-  return last_command_stamp_ >= tick || !hasCommander();
+  return hasCommandFor(tick) || !hasCommander();
 }
 
 bool SimRobot::hasCommander() const

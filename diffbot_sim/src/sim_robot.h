@@ -95,6 +95,9 @@ public:
    */
   bool commandedFor(const ros::Time& tick) const;
 
+  /// \brief Lockstep: true when a wheel_cmd stamped at or after `tick` has arrived.
+  bool hasCommandFor(const ros::Time& tick) const { return last_command_stamp_ >= tick; }
+
   /// \brief Lockstep: true while a node publishes wheel_cmd to this robot (the simulator waits for it).
   bool hasCommander() const;
 
