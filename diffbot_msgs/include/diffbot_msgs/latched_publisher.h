@@ -17,6 +17,10 @@
 // the message before it after it). Our receivers take a repeated message as one: the simulator
 // drops a command older than its tick and takes the same tick's command again unchanged; the
 // controller computes a tick once, on odometry newer than its last tick.
+//
+// Unlike roscpp's, this latch answers connections, not subscribers: roscpp gives all subscribers of
+// a topic in one process one connection, so a second subscriber in a process that already has one
+// gets only what is published after it subscribed (docs/SAFETY.md, Limitations).
 
 #include <ros/ros.h>
 
