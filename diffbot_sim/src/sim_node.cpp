@@ -314,11 +314,16 @@ double SimNode::pacing() const
   return requested > 0.0 ? std::min(requested, kUncommandedRealtimeFactor) : kUncommandedRealtimeFactor;
 }
 
+bool SimNode::anyCommander() const
+{
+  return std::any_of(robots_.begin(), robots_.end(), [](const auto& robot) { return robot->hasCommander(); });
+}
+
 void SimNode::updateCommanded(const ros::Time& tick)
 {
   commanded_ =
       std::any_of(robots_.begin(), robots_.end(), [&tick](const auto& robot) { return robot->hasCommandFor(tick); }) ||
-      std::any_of(robots_.begin(), robots_.end(), [](const auto& robot) { return robot->hasCommander(); });
+      anyCommander();
 }
 
 int SimNode::run()
@@ -329,7 +334,7 @@ int SimNode::run()
   }
   const double period = 1.0 / settings().odom_rate;  // [s, sim]
   publish();  // t = 0: lets subscribers see the initial pose
-  updateCommanded(simStamp());
+  commanded_ = anyCommander();  // not updateCommanded: at t = 0 the zero stamp of "no command yet" would count
   ros::WallTime wall_start = ros::WallTime::now();
   double sim_start = robots_.front()->simulator().time();
   double realtime_factor = pacing();

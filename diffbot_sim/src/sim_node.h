@@ -86,6 +86,8 @@ private:
   ///        publishers after a linear search of all the process's subscriptions (about 1,000 in a
   ///        manager with a fleet of 100), and pacing() is asked at every odometry period.
   void updateCommanded(const ros::Time& tick);
+  /// \brief Lockstep: whether roscpp counts a wheel_cmd publisher for any robot (a linear search each).
+  bool anyCommander() const;
   /// Follower mode (~publish_clock false): advances whenever another node's /clock has moved on.
   int runFollower();
   /// Simulated time as a ROS stamp: the follower's offset plus the simulators' own time.
