@@ -1,11 +1,21 @@
 #include <ros/ros.h>
 
+#include "own_clock.h"
 #include "sim_node.h"
+#include "wall_time_args.h"
 
 int main(int argc, char** argv)
 {
-  ros::init(argc, argv, "diffbot_sim");
-  diffbot_sim::SimNode node{ ros::NodeHandle(), ros::NodeHandle("~") };
+  // roscpp on wall time, without its /clock subscription: the node keeps the clock (own_clock.h).
+  diffbot_sim::WallTimeArgs args(argc, argv, diffbot_sim::kOwnClockKey);
+  ros::init(args.argc(), args.argv(), "diffbot_sim");
+  ros::NodeHandle nh;
+  const bool sim_time = diffbot_sim::masterUsesSimTime();
+  if (sim_time)
+  {
+    ros::Time::setNow(ros::Time());  // simulated time from 0, before anything reads it
+  }
+  diffbot_sim::SimNode node{ nh, ros::NodeHandle("~"), false, sim_time };
   if (!node.configured())
   {
     ROS_FATAL("diffbot_sim: %s", node.error().c_str());

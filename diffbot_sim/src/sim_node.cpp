@@ -61,9 +61,10 @@ RobotOutputs readOutputs(ParamReader& reader)
 }
 }  // namespace
 
-SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool in_manager)
+SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool in_manager, bool keeps_clock)
   : nh_(nh)
   , private_nh_(private_nh)
+  , keeps_clock_(keeps_clock)
   , command_wait_(queue_, in_manager ? kLockstepCommandLook : 0.0, kLockstepPoll)
   , diagnostics_(nh, private_nh)
 {
@@ -137,6 +138,14 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, b
     // that tick's time (nothing else would be published until its command came).
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", kOutputQueue, settings.lockstep);
   }
+  else if (keeps_clock_)
+  {
+    // What roscpp's own /clock subscription does, here on the node's queue (own_clock.h).
+    clock_sub_ = nh_.subscribe<rosgraph_msgs::Clock>(
+        "/clock", 1,
+        boost::function<void(const rosgraph_msgs::Clock::ConstPtr&)>(
+            [](const rosgraph_msgs::Clock::ConstPtr& msg) { ros::Time::setNow(msg->clock); }));
+  }
   if (in_manager && settings.lockstep && publish_clock_)
   {
     host_ = &diffbot_msgs::LockstepHost::ofProcess();
@@ -171,6 +180,10 @@ void SimNode::publish()
   }
   if (publish_clock_)
   {
+    if (keeps_clock_)
+    {
+      ros::Time::setNow(stamp);  // what this /clock would set in this process through roscpp
+    }
     auto clock = boost::make_shared<rosgraph_msgs::Clock>();
     clock->clock = stamp;
     clock_pub_.publish(clock);

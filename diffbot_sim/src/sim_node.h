@@ -53,8 +53,12 @@ public:
    *        for a while before sleeping (diffbot_msgs/callback_wait.h); false in a process of its
    *        own, where roscpp's threads carry the commands and a looking thread would only take
    *        their core
+   * \param keeps_clock true where the process's roscpp is on simulated time without its /clock
+   *        subscription (diffbot_sim_node, own_clock.h): this node sets the process's ros::Time at
+   *        each /clock it publishes (as a follower: receives); false: roscpp's subscription does
    */
-  SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool in_manager = false);
+  SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool in_manager = false,
+          bool keeps_clock = false);
 
   /// \brief True when the parameters were valid and the node is ready to run.
   bool configured() const { return !robots_.empty(); }
@@ -102,6 +106,8 @@ private:
 
   ros::Publisher clock_pub_;
   ros::Publisher tf_pub_;
+  ros::Subscriber clock_sub_;  ///< follower that keeps the process's clock: the leader's /clock
+  bool keeps_clock_ = false;   ///< sets the process's ros::Time itself (own_clock.h)
   bool commanded_ = false;     ///< lockstep: some robot had a commander at the last control tick
   bool publish_clock_ = true;  ///< false: follow another simulator's /clock (several processes)
   bool publish_tf_ = true;     ///< false: no odom -> base TF (an EKF publishes it)

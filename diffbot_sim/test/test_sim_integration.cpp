@@ -1,12 +1,15 @@
 // Integration test of diffbot_sim_node: topics and rates, the commanded motion, bad commands,
 // the watchdog and the services, against the real node started by sim.launch.
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <diffbot_msgs/SetPose.h>
 #include <diffbot_msgs/WheelVelocities.h>
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
+#include <ros/master.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <std_srvs/Empty.h>
 #include <tf2/utils.h>
@@ -17,6 +20,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "diffbot_testing/latest.h"
@@ -143,6 +147,64 @@ TEST_F(SimIntegration, PublishesOdomJointStatesAndTfAtOdomRate)
   EXPECT_EQ(joints->velocity.size(), 2u);
   // The odom stamp is the sim clock, and TF carries the same stamps.
   EXPECT_TRUE(waitFor([&] { return buffer.canTransform("odom", "base_link", odom_.get()->header.stamp); }, kWallTimeout));
+}
+
+/// The subscribers of a topic as the master lists them (getSystemState).
+std::vector<std::string> subscribersOf(const std::string& topic)
+{
+  XmlRpc::XmlRpcValue request;
+  XmlRpc::XmlRpcValue response;
+  XmlRpc::XmlRpcValue state;
+  request[0] = ros::this_node::getName();
+  std::vector<std::string> nodes;
+  if (!ros::master::execute("getSystemState", request, response, state, true))
+  {
+    return nodes;
+  }
+  XmlRpc::XmlRpcValue& subscriptions = state[1];
+  for (int i = 0; i < subscriptions.size(); ++i)
+  {
+    if (static_cast<std::string>(subscriptions[i][0]) == topic)
+    {
+      for (int j = 0; j < subscriptions[i][1].size(); ++j)
+      {
+        nodes.push_back(static_cast<std::string>(subscriptions[i][1][j]));
+      }
+    }
+  }
+  return nodes;
+}
+
+TEST_F(SimIntegration, KeepsItsOwnClockOnSimulatedTime)
+{
+  // It sets its process's ros::Time itself (src/own_clock.h): roscpp does not subscribe it to the
+  // /clock it publishes, while this test (on sim time) is subscribed.
+  const std::string sim = ros::names::resolve("diffbot_sim");
+  std::vector<std::string> subscribers;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        subscribers = subscribersOf("/clock");
+        return std::find(subscribers.begin(), subscribers.end(), ros::this_node::getName()) != subscribers.end();
+      },
+      kWallTimeout));
+  EXPECT_EQ(std::find(subscribers.begin(), subscribers.end(), sim), subscribers.end()) << sim << " subscribes /clock";
+  // Its time is the simulated one: its diagnostics are stamped with a tick of its clock.
+  Latest<diagnostic_msgs::DiagnosticArray> diagnostics{ nh_, "/diagnostics" };
+  Latest<rosgraph_msgs::Clock> clock{ nh_, "/clock" };
+  ASSERT_TRUE(clock.waitForCount(1, kWallTimeout));
+  const ros::Time after = clock.get()->clock;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        const auto latest = diagnostics.get();
+        return latest && latest->header.stamp > after;
+      },
+      kWallTimeout))
+      << "no diagnostics stamped after /clock " << after;
+  const ros::Time stamp = diagnostics.get()->header.stamp;
+  EXPECT_TRUE(waitFor([&] { return clock.get()->clock >= stamp; }, kWallTimeout))
+      << "diagnostics stamped " << stamp << ", /clock stays behind at " << clock.get()->clock;
+  const double ticks = stamp.toSec() * odom_rate_;
+  EXPECT_NEAR(ticks, std::round(ticks), kStampTolerance * odom_rate_) << "stamp " << stamp << " is not a tick";
 }
 
 TEST_F(SimIntegration, StraightCommandMovesForwardAtWheelSpeedTimesRadius)

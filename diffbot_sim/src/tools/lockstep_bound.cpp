@@ -44,7 +44,8 @@
 #include <thread>
 #include <vector>
 
-#include "wall_time_args.h"
+#include "../own_clock.h"
+#include "../wall_time_args.h"
 
 namespace
 {
@@ -71,6 +72,7 @@ struct Options
   bool batched = false;
   bool joint_states = false;
   bool tf_listener = false;  ///< the controller subscribes /tf (as its TF listener does)
+  bool keeps_clock = false;  ///< --role sim: sets the process's ros::Time itself, as diffbot_sim_node
   std::string role = "both";  ///< both | sim | controller
 };
 
@@ -302,6 +304,10 @@ private:
     }
     auto clock = boost::make_shared<rosgraph_msgs::Clock>();
     clock->clock = stamp;
+    if (options_.keeps_clock)
+    {
+      ros::Time::setNow(stamp);  // as diffbot_sim_node does (own_clock.h)
+    }
     clock_pub_.publish(clock);
     auto tf = boost::make_shared<tf2_msgs::TFMessage>();
     tf->transforms.resize(n);
@@ -442,7 +448,14 @@ int main(int argc, char** argv)
 {
   const bool wall_time =
       std::find_if(argv, argv + argc, [](const char* a) { return std::strcmp(a, "--wall-time") == 0; }) != argv + argc;
-  diffbot_sim::WallTimeArgs args(argc, argv, kWallTimeKey, wall_time);
+  // The simulator's side in a process of its own keeps its clock as diffbot_sim_node does.
+  bool sim_process = false;
+  for (int i = 1; i + 1 < argc; ++i)
+  {
+    sim_process = sim_process || (std::strcmp(argv[i], "--role") == 0 && std::strcmp(argv[i + 1], "sim") == 0);
+  }
+  diffbot_sim::WallTimeArgs args(argc, argv, sim_process ? diffbot_sim::kOwnClockKey : kWallTimeKey,
+                                 wall_time || sim_process);
   ros::init(args.argc(), args.argv(), "lockstep_bound", ros::init_options::AnonymousName);
   Options options;
   if (!parse(args.argc(), args.argv(), &options))
@@ -462,6 +475,11 @@ int main(int argc, char** argv)
       controller_queue.callAvailable(ros::WallDuration(kWait));
     }
     return 0;
+  }
+  if (options.role == "sim" && !wall_time && diffbot_sim::masterUsesSimTime())
+  {
+    ros::Time::setNow(ros::Time());
+    options.keeps_clock = true;
   }
   Sim sim(options, &sim_queue);
   if (options.role == "sim")

@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "wall_time_args.h"
+#include "../wall_time_args.h"
 
 namespace
 {

@@ -1,8 +1,9 @@
 #pragma once
 
-// A measuring tool's command line for ros::init, with /use_sim_time remapped to a key nobody sets:
-// roscpp then runs the tool on wall time whatever the launch files set (on sim time it would
-// subscribe the tool to /clock for its own clock, every message of it, all the time).
+// A command line for ros::init with /use_sim_time remapped to a key nobody sets: roscpp then starts
+// on wall time whatever the launch files set, and does not subscribe the process to /clock (every
+// message of it, all the time). The measuring tools run on wall time so; diffbot_sim_node then puts
+// roscpp on simulated time itself (own_clock.h).
 
 #include <string>
 #include <vector>
