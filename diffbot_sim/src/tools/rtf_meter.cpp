@@ -8,13 +8,15 @@
 // wall time of arrival, and unsubscribes. Between the samples it is no subscriber, so the
 // measurement does not load what it measures: every /clock message to a subscriber in another
 // process costs the simulator's process a serialisation, a socket write and a wake-up of its
-// sending thread, at full lockstep speed a third of a core. --continuous stays subscribed through
-// the window instead (the cost of, say, an rviz on /clock).
+// sending thread, at full lockstep speed a third of a core. Between them it sleeps (a thread
+// polling its queue would take a share of the cores it measures). --continuous stays subscribed
+// through the window instead (the cost of, say, an rviz on /clock).
 
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <optional>
@@ -29,6 +31,7 @@ constexpr double kDefaultWindow = 5.0;   ///< measurement window [s, wall]
 constexpr double kDefaultWarmup = 1.0;   ///< time after the first /clock before measuring [s, wall]
 constexpr double kClockTimeout = 30.0;   ///< wait for the first /clock [s, wall]
 constexpr double kPoll = 0.001;          ///< callback wait [s, wall]
+constexpr double kSleepSlice = 0.1;      ///< longest sleep between samples, for a prompt Ctrl-C [s, wall]
 constexpr uint32_t kQueue = 100;         ///< subscriber queue [messages]
 /// What /use_sim_time is remapped to: a key nobody sets, so roscpp runs this node on wall time.
 constexpr const char* kWallTimeKey = "/rtf_meter_runs_on_wall_time";
@@ -47,6 +50,16 @@ void spinUntil(const ros::WallTime& until, Done done)
   while (ros::ok() && ros::WallTime::now() < until && !done())
   {
     ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(kPoll));
+  }
+}
+
+/// Sleeps until `until` [wall]: between its samples the meter has nothing to serve, and a thread
+/// polling its queue would take its share of the cores it measures.
+void sleepUntil(const ros::WallTime& until)
+{
+  for (ros::WallTime now = ros::WallTime::now(); ros::ok() && now < until; now = ros::WallTime::now())
+  {
+    ros::WallDuration(std::min(kSleepSlice, (until - now).toSec())).sleep();
   }
 }
 
@@ -108,9 +121,9 @@ int main(int argc, char** argv)
   }
   else
   {
-    spinUntil(ros::WallTime::now() + ros::WallDuration(warmup), [] { return false; });
+    sleepUntil(ros::WallTime::now() + ros::WallDuration(warmup));
     start = sampleClock(nh, kClockTimeout);
-    spinUntil(start ? start->wall + ros::WallDuration(window) : ros::WallTime::now(), [] { return false; });
+    sleepUntil(start ? start->wall + ros::WallDuration(window) : ros::WallTime::now());
     end = start ? sampleClock(nh, kClockTimeout) : std::nullopt;
   }
   if (!start || !end)
