@@ -67,6 +67,10 @@ if(CATKIN_ENABLE_TESTING)
   include_directories(${diffbot_experiments_INCLUDE_DIRS} ${diffbot_identification_INCLUDE_DIRS})
   include_directories(SYSTEM ${YAML_CPP_INCLUDE_DIRS})
 
+  # path_publisher on sim time without a /clock: its time is the odometry's.
+  add_rostest_gtest(path_publisher_node_test test/path_publisher_node.test test/test_path_publisher_node.cpp)
+  target_link_libraries(path_publisher_node_test ${catkin_LIBRARIES})
+  add_dependencies(path_publisher_node_test path_publisher ${catkin_EXPORTED_TARGETS})
   # Simulators and controllers together.
   add_rostest_gtest(multi_robot_test test/multi_robot.test test/test_multi_robot.cpp)
   target_link_libraries(multi_robot_test ${catkin_LIBRARIES})

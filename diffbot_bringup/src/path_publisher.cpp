@@ -103,7 +103,22 @@ PathSettings PathPublisher::readSettings(ros::NodeHandle& pnh)
   return settings;
 }
 
-PathPublisher::PathPublisher(ros::NodeHandle& nh, ros::NodeHandle& pnh) : accumulator_(readSettings(pnh))
+bool PublishSchedule::due(const ros::Time& stamp)
+{
+  const bool backwards = stamp < last_;
+  last_ = stamp;
+  if (!backwards && stamp < next_)
+  {
+    return false;
+  }
+  next_ = stamp + period_;
+  return true;
+}
+
+namespace
+{
+/// ~publish_rate, positive [Hz].
+double readPublishRate(ros::NodeHandle& pnh)
 {
   double rate = kDefaultPublishRate;
   pnh.param("publish_rate", rate, kDefaultPublishRate);
@@ -112,9 +127,15 @@ PathPublisher::PathPublisher(ros::NodeHandle& nh, ros::NodeHandle& pnh) : accumu
     ROS_WARN("path_publisher: ~publish_rate %.3f Hz is not positive; using %.1f Hz", rate, kDefaultPublishRate);
     rate = kDefaultPublishRate;
   }
+  return rate;
+}
+}  // namespace
+
+PathPublisher::PathPublisher(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+  : accumulator_(readSettings(pnh)), schedule_(1.0 / readPublishRate(pnh))
+{
   path_pub_ = nh.advertise<nav_msgs::Path>("path", 1, /*latch=*/true);
   odom_sub_ = nh.subscribe("odom", 50, &PathPublisher::odomCallback, this);
-  publish_timer_ = nh.createTimer(ros::Duration(1.0 / rate), &PathPublisher::publishTimerCallback, this);
 }
 
 void PathPublisher::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
@@ -128,16 +149,11 @@ void PathPublisher::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
     ROS_INFO("path_publisher: odometry jumped (reset or set_pose); path cleared");
   }
   changed_ = changed_ || result != PathAccumulator::Result::kSkipped;
-}
-
-void PathPublisher::publishTimerCallback(const ros::TimerEvent& /*event*/)
-{
-  if (!changed_)
+  if (changed_ && schedule_.due(msg->header.stamp))
   {
-    return;
+    path_pub_.publish(accumulator_.path());
+    changed_ = false;
   }
-  path_pub_.publish(accumulator_.path());
-  changed_ = false;
 }
 
 }  // namespace diffbot_bringup

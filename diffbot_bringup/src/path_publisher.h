@@ -8,6 +8,11 @@
  * the odometry header). A pose is appended only when the robot has moved or turned enough since
  * the last appended pose; the path is capped in length and cleared when the odometry jumps (a
  * `reset` / `set_pose` teleport, or time running backwards as when a bag restarts).
+ *
+ * Its time is the odometry's: a changed path is published at most `~publish_rate` times a second
+ * of odometry stamps, from the odometry callback. So the node needs no ROS time, and runs on wall
+ * time whatever /use_sim_time says (path_publisher_node.cpp): on sim time roscpp would subscribe
+ * it to every /clock message, two a control period in lockstep, for nothing.
  */
 
 #include <geometry_msgs/PoseStamped.h>
@@ -90,10 +95,29 @@ private:
 };
 
 /**
+ * \brief When a changed path is due, by the odometry's stamps: at most once a period of them, and
+ *        at once when they run backwards (a restarted clock or bag). ROS-free.
+ */
+class PublishSchedule
+{
+public:
+  /// \param period shortest time between two publications [s] (1 / ~publish_rate)
+  explicit PublishSchedule(double period) : period_(period) {}
+
+  /// \brief True when a path stamped `stamp` may go out now; then the next is due a period later.
+  bool due(const ros::Time& stamp);
+
+private:
+  ros::Duration period_;
+  ros::Time next_;  ///< earliest stamp of the next publication
+  ros::Time last_;  ///< stamp of the last call
+};
+
+/**
  * \brief The node: subscribes `odom`, publishes `path` (relative names, latched).
  *
- * The odometry callback only stores into the accumulator; a timer at `~publish_rate` publishes the
- * path when it changed.
+ * The odometry callback stores the pose into the accumulator and, when the path changed and its
+ * PublishSchedule says so, publishes it.
  */
 class PathPublisher
 {
@@ -105,19 +129,17 @@ public:
   PathPublisher(ros::NodeHandle& nh, ros::NodeHandle& pnh);
 
 private:
-  /// \brief Stores the pose of one odometry message.
+  /// \brief Stores the pose of one odometry message; publishes the path when changed and due.
   void odomCallback(const nav_msgs::Odometry::ConstPtr& msg);
-  /// \brief Publishes the path if it changed since the last publication.
-  void publishTimerCallback(const ros::TimerEvent& event);
 
   /// \brief Reads the private parameters, with the defaults above, clamped to valid values.
   static PathSettings readSettings(ros::NodeHandle& pnh);
 
   PathAccumulator accumulator_;
-  bool changed_ = false;
+  PublishSchedule schedule_;
+  bool changed_ = false;  ///< the path changed since it was last published
   ros::Subscriber odom_sub_;
   ros::Publisher path_pub_;
-  ros::Timer publish_timer_;
 };
 
 }  // namespace diffbot_bringup

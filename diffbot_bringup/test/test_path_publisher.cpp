@@ -1,5 +1,6 @@
 // Unit test of the path_publisher bookkeeping (PathAccumulator): decimation by distance and
-// angle, the length cap and clearing on odometry jumps. Offline gtest, no ROS master.
+// angle, the length cap and clearing on odometry jumps; and when a changed path is published
+// (PublishSchedule). Offline gtest, no ROS master.
 
 #include "path_publisher.h"
 
@@ -12,6 +13,7 @@ namespace
 
 using diffbot_bringup::PathAccumulator;
 using diffbot_bringup::PathSettings;
+using diffbot_bringup::PublishSchedule;
 using Result = PathAccumulator::Result;
 
 geometry_msgs::PoseStamped pose(double t, double x, double y, double yaw, const char* frame = "odom")
@@ -126,6 +128,19 @@ TEST(PathAccumulator, SlowDriftIsNotAJump)
   EXPECT_EQ(acc.jumps(), 0u);
   // 3 mm steps: a pose every 4th step (12 mm > min_distance 10 mm), i = 0, 4, ..., 100
   EXPECT_EQ(acc.path().poses.size(), 26u);
+}
+
+TEST(PublishSchedule, AtMostOncePerPeriodOfStampsAndAtOnceWhenTheyRunBackwards)
+{
+  PublishSchedule schedule(0.1);
+  EXPECT_TRUE(schedule.due(ros::Time(5.0)));   // the first
+  EXPECT_FALSE(schedule.due(ros::Time(5.05)));
+  EXPECT_FALSE(schedule.due(ros::Time(5.09)));
+  EXPECT_TRUE(schedule.due(ros::Time(5.1)));    // a period after the last publication
+  EXPECT_FALSE(schedule.due(ros::Time(5.15)));
+  EXPECT_TRUE(schedule.due(ros::Time(1.0)));    // backwards: a restarted clock
+  EXPECT_FALSE(schedule.due(ros::Time(1.01)));
+  EXPECT_TRUE(schedule.due(ros::Time(1.2)));
 }
 
 }  // namespace

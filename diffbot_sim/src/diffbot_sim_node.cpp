@@ -1,13 +1,13 @@
+#include <diffbot_msgs/wall_time_args.h>
 #include <ros/ros.h>
 
 #include "own_clock.h"
 #include "sim_node.h"
-#include "wall_time_args.h"
 
 int main(int argc, char** argv)
 {
   // roscpp on wall time, without its /clock subscription: the node keeps the clock (own_clock.h).
-  diffbot_sim::WallTimeArgs args(argc, argv, diffbot_sim::kOwnClockKey);
+  diffbot_msgs::WallTimeArgs args(argc, argv, diffbot_sim::kOwnClockKey);
   ros::init(args.argc(), args.argv(), "diffbot_sim");
   ros::NodeHandle nh;
   const bool sim_time = diffbot_sim::masterUsesSimTime();

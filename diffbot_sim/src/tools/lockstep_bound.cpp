@@ -27,6 +27,7 @@
 
 #include <diffbot_msgs/WheelVelocities.h>
 #include <diffbot_msgs/latched_publisher.h>
+#include <diffbot_msgs/wall_time_args.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
@@ -45,7 +46,6 @@
 #include <vector>
 
 #include "../own_clock.h"
-#include "../wall_time_args.h"
 
 namespace
 {
@@ -454,7 +454,7 @@ int main(int argc, char** argv)
   {
     sim_process = sim_process || (std::strcmp(argv[i], "--role") == 0 && std::strcmp(argv[i + 1], "sim") == 0);
   }
-  diffbot_sim::WallTimeArgs args(argc, argv, sim_process ? diffbot_sim::kOwnClockKey : kWallTimeKey,
+  diffbot_msgs::WallTimeArgs args(argc, argv, sim_process ? diffbot_sim::kOwnClockKey : kWallTimeKey,
                                  wall_time || sim_process);
   ros::init(args.argc(), args.argv(), "lockstep_bound", ros::init_options::AnonymousName);
   Options options;

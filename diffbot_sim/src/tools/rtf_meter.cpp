@@ -12,6 +12,7 @@
 // polling its queue would take a share of the cores it measures). --continuous stays subscribed
 // through the window instead (the cost of, say, an rviz on /clock).
 
+#include <diffbot_msgs/wall_time_args.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
@@ -23,7 +24,6 @@
 #include <string>
 #include <vector>
 
-#include "../wall_time_args.h"
 
 namespace
 {
@@ -82,7 +82,7 @@ std::optional<Sample> sampleClock(ros::NodeHandle& nh, double timeout)
 int main(int argc, char** argv)
 {
   // Wall time whatever /use_sim_time says (the launch files set it true).
-  diffbot_sim::WallTimeArgs args(argc, argv, kWallTimeKey);
+  diffbot_msgs::WallTimeArgs args(argc, argv, kWallTimeKey);
   ros::init(args.argc(), args.argv(), "rtf_meter", ros::init_options::AnonymousName);
   bool continuous = false;
   std::vector<double> numbers;

@@ -2,13 +2,14 @@
 
 // A command line for ros::init with /use_sim_time remapped to a key nobody sets: roscpp then starts
 // on wall time whatever the launch files set, and does not subscribe the process to /clock (every
-// message of it, all the time). The measuring tools run on wall time so; diffbot_sim_node then puts
-// roscpp on simulated time itself (own_clock.h).
+// message of it, all the time). The measuring tools and path_publisher (which takes its time from
+// the odometry's stamps) run on wall time so; diffbot_sim_node then puts roscpp on simulated time
+// itself (diffbot_sim/src/own_clock.h).
 
 #include <string>
 #include <vector>
 
-namespace diffbot_sim
+namespace diffbot_msgs
 {
 
 /// \brief argv plus the remap; `argc` and `argv` are what ros::init takes (and leaves its arguments out of).
@@ -41,4 +42,4 @@ private:
   int argc_ = 0;
 };
 
-}  // namespace diffbot_sim
+}  // namespace diffbot_msgs
