@@ -96,7 +96,7 @@ target_link_libraries(ping_pong ${catkin_LIBRARIES})
 add_executable(rtf_meter src/tools/rtf_meter.cpp)
 target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
-add_executable(lockstep_bound src/tools/lockstep_bound.cpp src/own_clock.cpp)
+add_executable(lockstep_bound src/own_clock.cpp src/tools/lockstep_bound.cpp)
 target_link_libraries(lockstep_bound ${catkin_LIBRARIES})
 add_dependencies(lockstep_bound ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 

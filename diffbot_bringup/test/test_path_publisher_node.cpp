@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
-#include <ros/master.h>
 #include <ros/ros.h>
 
 #include <string>
@@ -13,6 +12,7 @@
 
 #include "diffbot_testing/latest.h"
 #include "diffbot_testing/main.h"
+#include "diffbot_testing/master.h"
 #include "diffbot_testing/wait.h"
 
 namespace
@@ -31,30 +31,6 @@ constexpr double kStartStamp = 10.0;      ///< stamp of the first odometry [s]
 constexpr size_t kExpectedPaths = 10;
 constexpr double kLastPathAfter = 0.9;    ///< stamp of the last path due, after the first odometry [s]
 
-/// The nodes the master lists as subscribers of `topic` (getSystemState).
-std::vector<std::string> subscribersOf(const std::string& topic)
-{
-  XmlRpc::XmlRpcValue request;
-  XmlRpc::XmlRpcValue response;
-  XmlRpc::XmlRpcValue state;
-  request[0] = ros::this_node::getName();
-  std::vector<std::string> nodes;
-  if (ros::master::execute("getSystemState", request, response, state, true))
-  {
-    for (int i = 0; i < state[1].size(); ++i)
-    {
-      if (static_cast<std::string>(state[1][i][0]) == topic)
-      {
-        for (int j = 0; j < state[1][i][1].size(); ++j)
-        {
-          nodes.push_back(static_cast<std::string>(state[1][i][1][j]));
-        }
-      }
-    }
-  }
-  return nodes;
-}
-
 TEST(PathPublisherNode, PublishesByOdometryStampsWithoutAClock)
 {
   ros::NodeHandle nh;
@@ -63,9 +39,10 @@ TEST(PathPublisherNode, PublishesByOdometryStampsWithoutAClock)
   ASSERT_TRUE(waitFor([&] { return odom_pub.getNumSubscribers() > 0; }, kWallTimeout)) << "path_publisher not up";
   ASSERT_TRUE(waitFor([&] { return path.publishers() > 0; }, kWallTimeout));
 
-  const std::vector<std::string> clock_subscribers = subscribersOf("/clock");
+  const auto clock_subscribers = diffbot_testing::subscribersOf("/clock");
+  ASSERT_TRUE(clock_subscribers.has_value()) << "the master did not answer";
   const std::string node = ros::names::resolve("path_publisher");
-  for (const std::string& subscriber : clock_subscribers)
+  for (const std::string& subscriber : *clock_subscribers)
   {
     EXPECT_NE(subscriber, node) << "path_publisher subscribes /clock";
   }

@@ -37,6 +37,7 @@
 #include "diffbot_testing/goals.h"
 #include "diffbot_testing/latest.h"
 #include "diffbot_testing/main.h"
+#include "diffbot_testing/master.h"
 #include "diffbot_testing/sim_time.h"
 #include "diffbot_testing/wait.h"
 
@@ -112,34 +113,19 @@ public:
   /// knows is connected to this publisher, so that the first value published reaches them all.
   bool reaches(const std::vector<std::string>& nodes) const
   {
-    XmlRpc::XmlRpcValue args;
-    XmlRpc::XmlRpcValue result;
-    XmlRpc::XmlRpcValue payload;
-    args[0] = ros::this_node::getName();
-    if (!ros::master::execute("getSystemState", args, result, payload, false))
+    const auto subscribers = diffbot_testing::subscribersOf("/clock");
+    if (!subscribers)
     {
       return false;
     }
-    std::vector<std::string> subscribers;
-    XmlRpc::XmlRpcValue& topics = payload[1];
-    for (int i = 0; i < topics.size(); ++i)
-    {
-      if (static_cast<std::string>(topics[i][0]) == "/clock")
-      {
-        for (int j = 0; j < topics[i][1].size(); ++j)
-        {
-          subscribers.push_back(static_cast<std::string>(topics[i][1][j]));
-        }
-      }
-    }
     for (const std::string& node : nodes)
     {
-      if (std::find(subscribers.begin(), subscribers.end(), node) == subscribers.end())
+      if (std::find(subscribers->begin(), subscribers->end(), node) == subscribers->end())
       {
         return false;
       }
     }
-    return pub_.getNumSubscribers() >= subscribers.size();
+    return pub_.getNumSubscribers() >= subscribers->size();
   }
 
 private:

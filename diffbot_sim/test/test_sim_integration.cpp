@@ -7,7 +7,6 @@
 #include <geometry_msgs/Twist.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
-#include <ros/master.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
@@ -25,6 +24,7 @@
 
 #include "diffbot_testing/latest.h"
 #include "diffbot_testing/main.h"
+#include "diffbot_testing/master.h"
 #include "diffbot_testing/wait.h"
 
 namespace
@@ -149,32 +149,6 @@ TEST_F(SimIntegration, PublishesOdomJointStatesAndTfAtOdomRate)
   EXPECT_TRUE(waitFor([&] { return buffer.canTransform("odom", "base_link", odom_.get()->header.stamp); }, kWallTimeout));
 }
 
-/// The subscribers of a topic as the master lists them (getSystemState).
-std::vector<std::string> subscribersOf(const std::string& topic)
-{
-  XmlRpc::XmlRpcValue request;
-  XmlRpc::XmlRpcValue response;
-  XmlRpc::XmlRpcValue state;
-  request[0] = ros::this_node::getName();
-  std::vector<std::string> nodes;
-  if (!ros::master::execute("getSystemState", request, response, state, true))
-  {
-    return nodes;
-  }
-  XmlRpc::XmlRpcValue& subscriptions = state[1];
-  for (int i = 0; i < subscriptions.size(); ++i)
-  {
-    if (static_cast<std::string>(subscriptions[i][0]) == topic)
-    {
-      for (int j = 0; j < subscriptions[i][1].size(); ++j)
-      {
-        nodes.push_back(static_cast<std::string>(subscriptions[i][1][j]));
-      }
-    }
-  }
-  return nodes;
-}
-
 TEST_F(SimIntegration, KeepsItsOwnClockOnSimulatedTime)
 {
   // It sets its process's ros::Time itself (src/own_clock.h): roscpp does not subscribe it to the
@@ -183,7 +157,7 @@ TEST_F(SimIntegration, KeepsItsOwnClockOnSimulatedTime)
   std::vector<std::string> subscribers;
   ASSERT_TRUE(waitFor(
       [&] {
-        subscribers = subscribersOf("/clock");
+        subscribers = diffbot_testing::subscribersOf("/clock").value_or(std::vector<std::string>());
         return std::find(subscribers.begin(), subscribers.end(), ros::this_node::getName()) != subscribers.end();
       },
       kWallTimeout));
