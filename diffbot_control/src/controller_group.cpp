@@ -21,10 +21,14 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
   const ControllerParams params = readControllerParams(nh, private_nh);
   tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
   // "/tf" through the node handle, so a launch file's remap of /tf applies (in a nodelet too). On
-  // the controllers' own queue, not a thread of the listener's: the transforms come with the
-  // odometry (after it), and the thread that takes the odometry takes them in the same wake-up
-  // instead of waking a second thread for every message.
-  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh, false /* spin_thread */);
+  // a queue of its own that no thread waits on: the transforms are taken into the buffer before a
+  // controller reads it (a goal's transform, PostureController::takeTransforms) and each time the
+  // owner has served the controllers' callbacks (flushCommands). A simulator sends TF at every
+  // odometry period; a thread waiting on its queue would be woken for each message, in lockstep
+  // two wake-ups a control period the controllers never wait for.
+  ros::NodeHandle tf_nh(nh);
+  tf_nh.setCallbackQueue(&tf_queue_);
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, tf_nh, false /* spin_thread */);
   if (params.output == OutputType::kWheelCmd)
   {
     // First, every robot's wheel_cmd: roscpp finds the publication of each publish by a linear
@@ -58,6 +62,7 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
   {
     // A topic goal waits for the next tick; in lockstep the timer may be armed further ahead.
     controller->setTickRequest([this] { scheduleNextTick(ros::Time::now()); });
+    controller->setTransformIntake([this] { tf_queue_.callAvailable(); });
     if (lockstep_ && controllers_.size() > 1)
     {
       controller->holdCommands([this] {
@@ -75,6 +80,7 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
 
 void ControllerGroup::flushCommands()
 {
+  tf_queue_.callAvailable();  // the transforms queued meanwhile (bounded: at least every kCallbackWait)
   if (held_commands_ == 0)
   {
     return;

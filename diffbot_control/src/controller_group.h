@@ -1,5 +1,6 @@
 #pragma once
 
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -56,9 +57,10 @@ public:
   bool lockstep() const { return lockstep_; }
 
   /**
-   * \brief Publishes the wheel commands held back (a lockstep fleet's commands of one tick go out
-   *        together once every controller has computed its own, or when the owner has served every
-   *        callback queued: the owner calls this each time it has, before it blocks).
+   * \brief Takes the transforms queued into the TF buffer and publishes the wheel commands held
+   *        back (a lockstep fleet's commands of one tick go out together once every controller has
+   *        computed its own, or when the owner has served every callback queued: the owner calls
+   *        this each time it has, before it blocks, and at least every kCallbackWait).
    */
   void flushCommands();
 
@@ -71,6 +73,7 @@ private:
   bool lockstep_ = false;  ///< the timer is armed only for the ticks a controller needs (see the class)
   ros::Timer timer_;
   std::shared_ptr<tf2_ros::Buffer> tf_buffer_;
+  ros::CallbackQueue tf_queue_;  ///< the listener's callbacks; served by flushCommands and the controllers
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::vector<ros::Publisher> command_places_;  ///< a fleet's wheel_cmd, advertised before the rest
   std::vector<std::unique_ptr<PostureController>> controllers_;

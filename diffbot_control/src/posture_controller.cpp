@@ -270,6 +270,7 @@ void PostureController::odomCallback(const nav_msgs::Odometry::ConstPtr& msg)
   logLines(update.log);
   if (update.time_jumped_back)
   {
+    takeTransforms();     // those queued so far are of the old timeline too
     tf_buffer_->clear();  // transforms of the old timeline would be used at the new one's stamps
     if (tick_request_)
     {
@@ -371,6 +372,14 @@ void PostureController::submit(ActionGoal goal)
   resolvePendingGoal();
 }
 
+void PostureController::takeTransforms()
+{
+  if (transform_intake_)
+  {
+    transform_intake_();
+  }
+}
+
 void PostureController::resolvePendingGoal()
 {
   if (!pending_)
@@ -378,6 +387,7 @@ void PostureController::resolvePendingGoal()
     return;
   }
   const std::string frame = pending_->requested.header.frame_id;  // a copy: pending_ is reset below
+  takeTransforms();
   std::string tf_error;
   // A zero stamp means "the latest transform"; otherwise the transform at the goal's stamp. Asked
   // without a timeout (tf2::BufferCore's check): this tick's answer, retried at the next tick.

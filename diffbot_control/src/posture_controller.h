@@ -140,6 +140,12 @@ public:
    */
   void holdCommands(std::function<void()> held) { command_held_ = std::move(held); }
 
+  /**
+   * \brief Sets what brings the TF buffer up to date before it is read: the owner's listener takes
+   *        the transforms on a queue of their own (ControllerGroup). \param intake the owner's call
+   */
+  void setTransformIntake(std::function<void()> intake) { transform_intake_ = std::move(intake); }
+
   /// \brief Publishes the command held since the last call, if any. \return true if one was held
   bool flushCommand();
 
@@ -187,6 +193,8 @@ private:
   void submit(ActionGoal goal);
   /// Tries (without waiting) to bring the goal held for tf2 into odom; refuses it after kTransformTimeout.
   void resolvePendingGoal();
+  /// Brings the TF buffer up to date (setTransformIntake), before it is read or cleared.
+  void takeTransforms();
   /// Hands a goal in odom to the core, ending the one it preempts.
   void activate(ActionGoal goal, const Pose2D& pose_in_odom);
   /// Publishes a command on wheel_cmd or cmd_vel. \param stamp the control tick [ROS time]
@@ -224,6 +232,7 @@ private:
   geometry_msgs::PoseStamped::ConstPtr queued_topic_goal_;  ///< newest topic goal, until the next tick
   std::function<void()> tick_request_;  ///< the owner's timer re-arm for the next tick (setTickRequest)
   std::function<void()> command_held_;  ///< set: wheel_cmd is held for the owner (holdCommands)
+  std::function<void()> transform_intake_;  ///< the owner's TF intake (setTransformIntake)
   diffbot_msgs::WheelVelocities::Ptr held_command_;  ///< the tick's command until flushCommand()
   GoalId next_goal_id_ = 1;
   std::optional<ActiveGoal> active_;   ///< the goal the core drives or holds

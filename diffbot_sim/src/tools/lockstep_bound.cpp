@@ -71,7 +71,7 @@ struct Options
   int threads = 2;
   bool batched = false;
   bool joint_states = false;
-  bool tf_listener = false;  ///< the controller subscribes /tf (as its TF listener does)
+  bool tf_listener = false;  ///< the controller subscribes /tf (as its TF listener does, on a queue of its own)
   bool keeps_clock = false;  ///< --role sim: sets the process's ros::Time itself, as diffbot_sim_node
   std::string role = "both";  ///< both | sim | controller
 };
@@ -111,9 +111,12 @@ public:
     }
     if (options.tf_listener)
     {
-      subs_.push_back(nh_.subscribe<tf2_msgs::TFMessage>(
-          "/tf", kQueue, [](const tf2_msgs::TFMessage::ConstPtr&) {},  // taken, no work: the bound
-          ros::VoidConstPtr(), hints));
+      // As the controllers' listener takes them (diffbot_control/src/controller_group.cpp): on a
+      // queue of their own that no thread waits on, taken at each odometry. Into nothing: the bound.
+      ros::NodeHandle tf_nh;
+      tf_nh.setCallbackQueue(&tf_queue_);
+      subs_.push_back(tf_nh.subscribe<tf2_msgs::TFMessage>(
+          "/tf", kQueue, [](const tf2_msgs::TFMessage::ConstPtr&) {}, ros::VoidConstPtr(), hints));
     }
     for (int i = 0; i < options.robots; ++i)
     {
@@ -126,6 +129,7 @@ public:
 private:
   void odom(int i, const nav_msgs::Odometry& m)
   {
+    tf_queue_.callAvailable();
     if (static_cast<int64_t>(m.header.stamp.toNSec()) % kControlPeriodNs != 0)
     {
       return;  // the tick between two control ticks
@@ -157,6 +161,7 @@ private:
   }
 
   ros::NodeHandle nh_;
+  ros::CallbackQueue tf_queue_;  ///< --tf-listener: the /tf callbacks
   std::vector<ros::Publisher> cmd_pubs_;  ///< --batched: fleet_cmd
   std::vector<diffbot_msgs::LatchedPublisher<diffbot_msgs::WheelVelocities>> wheel_pubs_;
   std::vector<ros::Subscriber> subs_;
