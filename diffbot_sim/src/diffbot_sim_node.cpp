@@ -10,12 +10,8 @@ int main(int argc, char** argv)
   diffbot_msgs::WallTimeArgs args(argc, argv, diffbot_sim::kOwnClockKey);
   ros::init(args.argc(), args.argv(), "diffbot_sim");
   ros::NodeHandle nh;
-  const bool sim_time = diffbot_sim::masterUsesSimTime();
-  if (sim_time)
-  {
-    ros::Time::setNow(ros::Time());  // simulated time from 0, before anything reads it
-  }
-  diffbot_sim::SimNode node{ nh, ros::NodeHandle("~"), false, sim_time };
+  const bool keeps_clock = diffbot_sim::startOwnClock();
+  diffbot_sim::SimNode node{ nh, ros::NodeHandle("~"), false, keeps_clock };
   if (!node.configured())
   {
     ROS_FATAL("diffbot_sim: %s", node.error().c_str());

@@ -2,10 +2,14 @@
 
 #include <ros/master.h>
 #include <ros/this_node.h>
+#include <ros/time.h>
 
 namespace diffbot_sim
 {
 
+namespace
+{
+/// The master's /use_sim_time, past the remap.
 bool masterUsesSimTime()
 {
   // What ros::param::get does, without resolving the key through the remappings.
@@ -19,6 +23,17 @@ bool masterUsesSimTime()
     return false;  // not set
   }
   return payload.getType() == XmlRpc::XmlRpcValue::TypeBoolean && static_cast<bool>(payload);
+}
+}  // namespace
+
+bool startOwnClock()
+{
+  if (!masterUsesSimTime())
+  {
+    return false;
+  }
+  ros::Time::setNow(ros::Time());  // simulated time from 0, as roscpp starts it, before anything reads it
+  return true;
 }
 
 }  // namespace diffbot_sim

@@ -25,9 +25,11 @@ namespace diffbot_sim
 constexpr const char* kOwnClockKey = "/diffbot_sim_keeps_its_own_clock";
 
 /**
- * \brief The master's /use_sim_time, read past this process's remapping of it (ros::param would
- *        read the remapped key). False when unset or not a boolean, as roscpp takes it.
+ * \brief After ros::init with /use_sim_time remapped to kOwnClockKey: puts roscpp on simulated time
+ *        at 0 where the master's /use_sim_time is true (read past the remap: ros::param would read
+ *        the remapped key; unset or not a boolean counts as false, as roscpp takes it).
+ * \return true when the process is now on simulated time and its owner keeps the clock
  */
-bool masterUsesSimTime();
+bool startOwnClock();
 
 }  // namespace diffbot_sim

@@ -481,11 +481,7 @@ int main(int argc, char** argv)
     }
     return 0;
   }
-  if (options.role == "sim" && !wall_time && diffbot_sim::masterUsesSimTime())
-  {
-    ros::Time::setNow(ros::Time());
-    options.keeps_clock = true;
-  }
+  options.keeps_clock = options.role == "sim" && !wall_time && diffbot_sim::startOwnClock();
   Sim sim(options, &sim_queue);
   if (options.role == "sim")
   {

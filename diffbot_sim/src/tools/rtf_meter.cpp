@@ -24,7 +24,6 @@
 #include <string>
 #include <vector>
 
-
 namespace
 {
 constexpr double kDefaultWindow = 5.0;   ///< measurement window [s, wall]
