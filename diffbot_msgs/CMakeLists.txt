@@ -8,6 +8,7 @@ find_package(catkin REQUIRED COMPONENTS
   geometry_msgs
   message_generation
   roscpp
+  rosgraph_msgs
   std_msgs
 )
 
@@ -31,15 +32,17 @@ generate_messages(DEPENDENCIES
 # parameter reader of every node (param_reader.h, roscpp) and YAML files read as rosparam reads
 # them (yaml_params.h, yaml-cpp), as sensor_msgs ships image_encodings.h; and one library, the
 # lockstep host where the simulator and controller nodelets of one manager meet (lockstep_host.h):
-# a library so that it is one per process.
+# a library so that it is one per process; and the clock of a node that keeps it itself
+# (own_clock.h), which the simulator and controller nodes share.
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_lockstep
+  LIBRARIES ${PROJECT_NAME}_lockstep ${PROJECT_NAME}_own_clock
   CATKIN_DEPENDS
   actionlib_msgs
   geometry_msgs
   message_runtime
   roscpp
+  rosgraph_msgs
   std_msgs
 )
 
@@ -48,7 +51,11 @@ add_library(${PROJECT_NAME}_lockstep src/lockstep_host.cpp)
 target_link_libraries(${PROJECT_NAME}_lockstep ${catkin_LIBRARIES})
 target_compile_options(${PROJECT_NAME}_lockstep PRIVATE -Wall -Wextra)
 add_dependencies(${PROJECT_NAME}_lockstep ${catkin_EXPORTED_TARGETS})
-install(TARGETS ${PROJECT_NAME}_lockstep
+add_library(${PROJECT_NAME}_own_clock src/own_clock.cpp)
+target_link_libraries(${PROJECT_NAME}_own_clock ${catkin_LIBRARIES})
+target_compile_options(${PROJECT_NAME}_own_clock PRIVATE -Wall -Wextra)
+add_dependencies(${PROJECT_NAME}_own_clock ${catkin_EXPORTED_TARGETS})
+install(TARGETS ${PROJECT_NAME}_lockstep ${PROJECT_NAME}_own_clock
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -72,6 +79,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_latched_publisher test/latched_publisher.test test/test_latched_publisher.cpp)
   target_link_libraries(test_latched_publisher ${catkin_LIBRARIES})
   add_dependencies(test_latched_publisher ${catkin_EXPORTED_TARGETS})
+  # own_clock.h: on simulated time from 0, then at each /clock in the thread that takes it in
+  # (rostest: a master and another process's /clock).
+  add_rostest_gtest(test_own_clock test/own_clock.test test/test_own_clock.cpp)
+  target_link_libraries(test_own_clock ${PROJECT_NAME}_own_clock ${catkin_LIBRARIES})
+  add_dependencies(test_own_clock ${catkin_EXPORTED_TARGETS})
   # ParamReader on the keys of YAML documents, typed as rosparam types them (no ROS master).
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)

@@ -12,10 +12,12 @@
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>
   <depend>roscpp</depend>
+  <depend>rosgraph_msgs</depend>
   <build_export_depend>xmlrpcpp</build_export_depend>
   <build_export_depend>yaml-cpp</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rostopic</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>yaml-cpp</test_depend>
 </package>

@@ -77,7 +77,6 @@ add_dependencies(${PROJECT_NAME}_robot_file ${catkin_EXPORTED_TARGETS})
 
 # The ROS interface (one robot or a fleet) and its nodelet; the node executable links the same library.
 add_library(${PROJECT_NAME}_nodelet
-  src/own_clock.cpp
   src/sim_node.cpp
   src/sim_nodelet.cpp
   src/sim_robot.cpp
@@ -96,7 +95,7 @@ target_link_libraries(ping_pong ${catkin_LIBRARIES})
 add_executable(rtf_meter src/tools/rtf_meter.cpp)
 target_link_libraries(rtf_meter ${catkin_LIBRARIES})
 add_dependencies(rtf_meter ${catkin_EXPORTED_TARGETS})
-add_executable(lockstep_bound src/own_clock.cpp src/tools/lockstep_bound.cpp)
+add_executable(lockstep_bound src/tools/lockstep_bound.cpp)
 target_link_libraries(lockstep_bound ${catkin_LIBRARIES})
 add_dependencies(lockstep_bound ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 

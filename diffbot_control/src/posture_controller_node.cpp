@@ -1,6 +1,8 @@
 // posture_controller_node: drives the robot (or a fleet, ~robots) to a goal posture with the law of
 // Cerkala et al. (2015).
 
+#include <diffbot_msgs/own_clock.h>
+#include <diffbot_msgs/wall_time_args.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
@@ -12,8 +14,16 @@
 
 int main(int argc, char** argv)
 {
-  ros::init(argc, argv, "posture_controller");
+  // roscpp on wall time, without its /clock subscription: the node takes /clock itself, in the
+  // network thread that reads it (diffbot_msgs/own_clock.h).
+  diffbot_msgs::WallTimeArgs args(argc, argv, diffbot_msgs::kOwnClockKey);
+  ros::init(args.argc(), args.argv(), "posture_controller");
   ros::NodeHandle nh;  // the robot's namespace: topics, action and the keys of diffbot.yaml
+  std::unique_ptr<diffbot_msgs::ClockFollower> clock;
+  if (diffbot_msgs::startOwnClock())
+  {
+    clock = std::make_unique<diffbot_msgs::ClockFollower>(nh);
+  }
   ros::NodeHandle private_nh("~");
   std::unique_ptr<diffbot_control::ControllerGroup> controllers;
   try

@@ -140,7 +140,7 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, b
   }
   else if (keeps_clock_)
   {
-    // What roscpp's own /clock subscription does, here on the node's queue (own_clock.h).
+    // What roscpp's own /clock subscription does, here on the node's queue, which it steps on (diffbot_msgs/own_clock.h).
     clock_sub_ = nh_.subscribe<rosgraph_msgs::Clock>(
         "/clock", 1,
         boost::function<void(const rosgraph_msgs::Clock::ConstPtr&)>(

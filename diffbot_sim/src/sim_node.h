@@ -54,7 +54,7 @@ public:
    *        own, where roscpp's threads carry the commands and a looking thread would only take
    *        their core
    * \param keeps_clock true where the process's roscpp is on simulated time without its /clock
-   *        subscription (diffbot_sim_node, own_clock.h): this node sets the process's ros::Time at
+   *        subscription (diffbot_sim_node, diffbot_msgs/own_clock.h): this node sets the process's ros::Time at
    *        each /clock it publishes (as a follower: receives); false: roscpp's subscription does
    */
   SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool in_manager = false,
@@ -107,7 +107,7 @@ private:
   ros::Publisher clock_pub_;
   ros::Publisher tf_pub_;
   ros::Subscriber clock_sub_;  ///< follower that keeps the process's clock: the leader's /clock
-  bool keeps_clock_ = false;   ///< sets the process's ros::Time itself (own_clock.h)
+  bool keeps_clock_ = false;   ///< sets the process's ros::Time itself (diffbot_msgs/own_clock.h)
   bool commanded_ = false;     ///< lockstep: some robot had a commander at the last control tick
   bool publish_clock_ = true;  ///< false: follow another simulator's /clock (several processes)
   bool publish_tf_ = true;     ///< false: no odom -> base TF (an EKF publishes it)

@@ -151,7 +151,7 @@ TEST_F(SimIntegration, PublishesOdomJointStatesAndTfAtOdomRate)
 
 TEST_F(SimIntegration, KeepsItsOwnClockOnSimulatedTime)
 {
-  // It sets its process's ros::Time itself (src/own_clock.h): roscpp does not subscribe it to the
+  // It sets its process's ros::Time itself (diffbot_msgs/own_clock.h): roscpp does not subscribe it to the
   // /clock it publishes, while this test (on sim time) is subscribed.
   const std::string sim = ros::names::resolve("diffbot_sim");
   std::vector<std::string> subscribers;

@@ -21,12 +21,14 @@
 //                 nodelet manager (the default);
 //   --threads 1   both queues served in turn by one thread: no hand-off between threads at all,
 //                 roscpp's own per-message cost only;
-//   --role        one side per process: run "--role controller" first, then "--role sim";
+//   --role        one side per process: run "--role controller" first, then "--role sim"; each
+//                 keeps its process's clock as its node does (diffbot_msgs/own_clock.h);
 //   --batched     a change of the contract, for comparison: the fleet's odometry of a tick in one
 //                 message (fleet_odom) and its commands in one (fleet_cmd), Float64MultiArray.
 
 #include <diffbot_msgs/WheelVelocities.h>
 #include <diffbot_msgs/latched_publisher.h>
+#include <diffbot_msgs/own_clock.h>
 #include <diffbot_msgs/wall_time_args.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/callback_queue.h>
@@ -44,8 +46,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include "../own_clock.h"
 
 namespace
 {
@@ -72,7 +72,7 @@ struct Options
   bool batched = false;
   bool joint_states = false;
   bool tf_listener = false;  ///< the controller subscribes /tf (as its TF listener does, on a queue of its own)
-  bool keeps_clock = false;  ///< --role sim: sets the process's ros::Time itself, as diffbot_sim_node
+  bool keeps_clock = false;  ///< --role sim: sets the process's ros::Time at each /clock, as diffbot_sim_node
   std::string role = "both";  ///< both | sim | controller
 };
 
@@ -311,7 +311,7 @@ private:
     clock->clock = stamp;
     if (options_.keeps_clock)
     {
-      ros::Time::setNow(stamp);  // as diffbot_sim_node does (own_clock.h)
+      ros::Time::setNow(stamp);  // as diffbot_sim_node does (diffbot_msgs/own_clock.h)
     }
     clock_pub_.publish(clock);
     auto tf = boost::make_shared<tf2_msgs::TFMessage>();
@@ -453,14 +453,16 @@ int main(int argc, char** argv)
 {
   const bool wall_time =
       std::find_if(argv, argv + argc, [](const char* a) { return std::strcmp(a, "--wall-time") == 0; }) != argv + argc;
-  // The simulator's side in a process of its own keeps its clock as diffbot_sim_node does.
-  bool sim_process = false;
+  // A side in a process of its own keeps its clock as its node does (diffbot_msgs/own_clock.h):
+  // the simulator's sets it at each /clock it publishes, the controller's at each it receives.
+  bool own_process = false;
   for (int i = 1; i + 1 < argc; ++i)
   {
-    sim_process = sim_process || (std::strcmp(argv[i], "--role") == 0 && std::strcmp(argv[i + 1], "sim") == 0);
+    own_process = own_process || (std::strcmp(argv[i], "--role") == 0 && (std::strcmp(argv[i + 1], "sim") == 0 ||
+                                                                         std::strcmp(argv[i + 1], "controller") == 0));
   }
-  diffbot_msgs::WallTimeArgs args(argc, argv, sim_process ? diffbot_sim::kOwnClockKey : kWallTimeKey,
-                                 wall_time || sim_process);
+  diffbot_msgs::WallTimeArgs args(argc, argv, own_process && !wall_time ? diffbot_msgs::kOwnClockKey : kWallTimeKey,
+                                 wall_time || own_process);
   ros::init(args.argc(), args.argv(), "lockstep_bound", ros::init_options::AnonymousName);
   Options options;
   if (!parse(args.argc(), args.argv(), &options))
@@ -472,8 +474,14 @@ int main(int argc, char** argv)
   }
   ros::CallbackQueue sim_queue;
   ros::CallbackQueue controller_queue;
+  const bool keeps_clock = own_process && !wall_time && diffbot_msgs::startOwnClock();
   if (options.role == "controller")
   {
+    std::unique_ptr<diffbot_msgs::ClockFollower> clock;
+    if (keeps_clock)
+    {
+      clock = std::make_unique<diffbot_msgs::ClockFollower>(ros::NodeHandle());
+    }
     Controller controller(options, &controller_queue);
     while (ros::ok())
     {
@@ -481,7 +489,7 @@ int main(int argc, char** argv)
     }
     return 0;
   }
-  options.keeps_clock = options.role == "sim" && !wall_time && diffbot_sim::startOwnClock();
+  options.keeps_clock = keeps_clock;
   Sim sim(options, &sim_queue);
   if (options.role == "sim")
   {
