@@ -56,10 +56,9 @@ ClockFollower::ClockFollower(ros::NodeHandle nh)
   options.init<rosgraph_msgs::Clock>("/clock", kClockQueue,
                                      [](const rosgraph_msgs::Clock::ConstPtr& msg) { ros::Time::setNow(msg->clock); });
   options.callback_queue = &queue_;
-  // The transport as roscpp's own subscription asks for it: the lockstep loop does not wait for
-  // /clock (controllers tick on the odometry), and with Nagle's algorithm left on (no tcpNoDelay)
-  // the sender's kernel may put several in one segment. With tcpNoDelay, two processes in
-  // lockstep with robot_state_publisher and path_publisher ran at 39-40x instead of 51-53x.
+  // The transport as roscpp's own subscription asks for it (no tcpNoDelay): the lockstep loop does
+  // not wait for /clock (controllers tick on the odometry), and tcpNoDelay measured no faster
+  // (docs/BENCHMARKS.md, item 8).
   subscriber_ = nh.subscribe(options);
 }
 
