@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(catkin REQUIRED COMPONENTS
   actionlib_msgs
+  diagnostic_msgs
   geometry_msgs
   message_generation
   roscpp
@@ -39,6 +40,7 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_lockstep ${PROJECT_NAME}_own_clock
   CATKIN_DEPENDS
   actionlib_msgs
+  diagnostic_msgs
   geometry_msgs
   message_runtime
   roscpp
@@ -84,6 +86,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_own_clock test/own_clock.test test/test_own_clock.cpp)
   target_link_libraries(test_own_clock ${PROJECT_NAME}_own_clock ${catkin_LIBRARIES})
   add_dependencies(test_own_clock ${catkin_EXPORTED_TARGETS})
+  # DiagnosticsListeners: /diagnostics' subscribers counted from connect callbacks (rostest, one process).
+  add_rostest_gtest(test_diagnostics_listeners test/diagnostics_listeners.test test/test_diagnostics_listeners.cpp)
+  target_link_libraries(test_diagnostics_listeners ${catkin_LIBRARIES})
+  add_dependencies(test_diagnostics_listeners ${catkin_EXPORTED_TARGETS})
   # ParamReader on the keys of YAML documents, typed as rosparam types them (no ROS master).
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(YAML_CPP REQUIRED yaml-cpp)

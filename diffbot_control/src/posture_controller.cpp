@@ -165,6 +165,7 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
   , ends_(nh_)
   , reconfigure_server_(reconfigure_mutex_, private_nh_)
   , diagnostics_(nh_, private_nh_)
+  , diagnostics_listeners_(nh_)
 {
   // Every member a callback touches is set before the first subscription: in a nodelet the
   // manager's threads may run callbacks while this constructor is still going.
@@ -574,7 +575,10 @@ void PostureController::periodicOutputs(const ros::Time& now)
   {
     move_base_server_->publishStatusAt(now);
   }
-  diagnostics_.update();  // publishes at its own period (~diagnostic_period of ROS time)
+  if (diagnostics_listeners_.any())
+  {
+    diagnostics_.update();  // publishes at its own period (~diagnostic_period of ROS time)
+  }
 }
 
 void PostureController::publishResult(const TickResult& result)

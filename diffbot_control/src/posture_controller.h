@@ -6,6 +6,7 @@
 #include <diagnostic_updater/update_functions.h>
 #include <diffbot_msgs/ControllerState.h>
 #include <diffbot_msgs/WheelVelocities.h>
+#include <diffbot_msgs/diagnostics_listeners.h>
 #include <diffbot_msgs/latched_publisher.h>
 #include <diffbot_msgs/subscriber_count.h>
 #include <dynamic_reconfigure/server.h>
@@ -225,6 +226,7 @@ private:
 
   ros::WallTimer startup_check_;  ///< one shot, kStartupCheckDelay after the start
   diagnostic_updater::Updater diagnostics_;
+  diffbot_msgs::DiagnosticsListeners diagnostics_listeners_;  ///< diagnostics_ updated only while listened to
   double expected_command_rate_ = 0.0;  ///< control_rate, referenced by command_frequency_ [Hz]
   std::unique_ptr<diagnostic_updater::FrequencyStatus> command_frequency_;
 

@@ -67,6 +67,11 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, b
   , keeps_clock_(keeps_clock)
   , command_wait_(queue_, in_manager ? kLockstepCommandLook : 0.0, kLockstepPoll)
   , diagnostics_(nh, private_nh)
+  , diagnostics_listeners_([this] {
+    ros::NodeHandle on_queue(nh_);  // its connect callbacks on the node's queue, which the node serves
+    on_queue.setCallbackQueue(&queue_);
+    return on_queue;
+  }())
 {
   nh_.setCallbackQueue(&queue_);
   private_nh_.setCallbackQueue(&queue_);
@@ -267,7 +272,10 @@ void SimNode::simulatePeriod()
     robot->advancePeriod();
   }
   publish();
-  diagnostics_.update();
+  if (diagnostics_listeners_.any())
+  {
+    diagnostics_.update();  // every task at ~diagnostic_period of sim time (diagnostics_listeners.h)
+  }
 }
 
 int SimNode::runFollower()

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <diffbot_msgs/callback_wait.h>
+#include <diffbot_msgs/diagnostics_listeners.h>
 #include <diffbot_msgs/lockstep_host.h>
 
 #include "sim_robot.h"
@@ -118,6 +119,7 @@ private:
   bool hosting_ = false;                        ///< host_ is open for this node: its waits serve the guests
 
   diagnostic_updater::Updater diagnostics_;
+  diffbot_msgs::DiagnosticsListeners diagnostics_listeners_;  ///< diagnostics_ updated only while listened to
 };
 
 }  // namespace diffbot_sim
