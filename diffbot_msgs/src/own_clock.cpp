@@ -50,12 +50,12 @@ void ImmediateCallbackQueue::addCallback(const ros::CallbackInterfacePtr& callba
 
 void ImmediateCallbackQueue::removeByID(uint64_t /*owner_id*/) {}
 
-ClockFollower::ClockFollower(ros::NodeHandle nh)
+ClockFollower::ClockFollower(ros::NodeHandle nh, ros::CallbackQueueInterface* queue)
 {
   ros::SubscribeOptions options;
   options.init<rosgraph_msgs::Clock>("/clock", kClockQueue,
                                      [](const rosgraph_msgs::Clock::ConstPtr& msg) { ros::Time::setNow(msg->clock); });
-  options.callback_queue = &queue_;
+  options.callback_queue = queue != nullptr ? queue : &queue_;
   // The transport as roscpp's own subscription asks for it (no tcpNoDelay): the lockstep loop does
   // not wait for /clock (controllers tick on the odometry), and tcpNoDelay measured no faster
   // (docs/BENCHMARKS.md, item 8).

@@ -59,22 +59,24 @@ RobotOutputs readOutputs(ParamReader& reader)
   check_variances("twist_covariance_diagonal", outputs.twist_covariance_diagonal);
   return outputs;
 }
+
+/// `nh` with its callbacks on `queue`.
+ros::NodeHandle onQueue(ros::NodeHandle nh, ros::CallbackQueue* queue)
+{
+  nh.setCallbackQueue(queue);
+  return nh;
+}
+
 }  // namespace
 
 SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool in_manager, bool keeps_clock)
-  : nh_(nh)
-  , private_nh_(private_nh)
+  : nh_(onQueue(nh, &queue_))
+  , private_nh_(onQueue(private_nh, &queue_))
   , keeps_clock_(keeps_clock)
   , command_wait_(queue_, in_manager ? kLockstepCommandLook : 0.0, kLockstepPoll)
   , diagnostics_(nh, private_nh)
-  , diagnostics_listeners_([this] {
-    ros::NodeHandle on_queue(nh_);  // its connect callbacks on the node's queue, which the node serves
-    on_queue.setCallbackQueue(&queue_);
-    return on_queue;
-  }())
+  , diagnostics_listeners_(nh_)  // its connect callbacks on the node's queue, which the node serves
 {
-  nh_.setCallbackQueue(&queue_);
-  private_nh_.setCallbackQueue(&queue_);
 
   ParamReader reader(nh_);
   ModelParams params;
@@ -145,11 +147,8 @@ SimNode::SimNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, b
   }
   else if (keeps_clock_)
   {
-    // What roscpp's own /clock subscription does, here on the node's queue, which it steps on (diffbot_msgs/own_clock.h).
-    clock_sub_ = nh_.subscribe<rosgraph_msgs::Clock>(
-        "/clock", 1,
-        boost::function<void(const rosgraph_msgs::Clock::ConstPtr&)>(
-            [](const rosgraph_msgs::Clock::ConstPtr& msg) { ros::Time::setNow(msg->clock); }));
+    // What roscpp's own /clock subscription does, here on the node's queue, which it steps on.
+    clock_follower_ = std::make_unique<diffbot_msgs::ClockFollower>(nh_, &queue_);
   }
   if (in_manager && settings.lockstep && publish_clock_)
   {

@@ -11,6 +11,7 @@
 
 #include <diffbot_msgs/callback_wait.h>
 #include <diffbot_msgs/diagnostics_listeners.h>
+#include <diffbot_msgs/own_clock.h>
 #include <diffbot_msgs/lockstep_host.h>
 
 #include "sim_robot.h"
@@ -107,7 +108,7 @@ private:
 
   ros::Publisher clock_pub_;
   ros::Publisher tf_pub_;
-  ros::Subscriber clock_sub_;  ///< follower that keeps the process's clock: the leader's /clock
+  std::unique_ptr<diffbot_msgs::ClockFollower> clock_follower_;  ///< follower keeping the clock: the leader's /clock
   bool keeps_clock_ = false;   ///< sets the process's ros::Time itself (diffbot_msgs/own_clock.h)
   bool commanded_ = false;     ///< lockstep: some robot had a commander at the last control tick
   bool publish_clock_ = true;  ///< false: follow another simulator's /clock (several processes)

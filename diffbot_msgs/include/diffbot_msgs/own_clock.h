@@ -13,7 +13,8 @@
 // on simulated time themselves with ros::Time::setNow: at 0 before anything reads the time (as
 // roscpp does at its start; startOwnClock), then
 // - the simulator at each /clock it publishes, just before publishing it, and as a follower
-//   (~publish_clock false) at each /clock it receives, on its own queue (it steps on them);
+//   (~publish_clock false) at each /clock it receives, through a ClockFollower on its own queue
+//   (it steps on them);
 // - the controller at each /clock it receives, in the network thread that has read it
 //   (ClockFollower): what roscpp's subscription does, without the hand-off.
 // Their ros::Time is then the simulated time as before, and timers on it fire as before.
@@ -59,13 +60,17 @@ public:
 
 /**
  * \brief roscpp's /clock subscription for a process that keeps its own clock (startOwnClock true):
- *        ros::Time::setNow at each /clock, in the network thread that reads it.
+ *        ros::Time::setNow at each /clock, by default in the network thread that reads it.
  */
 class ClockFollower
 {
 public:
-  /// \param nh any handle of the process ("/clock" is global; a launch file's remap of it applies)
-  explicit ClockFollower(ros::NodeHandle nh);
+  /**
+   * \param nh any handle of the process ("/clock" is global; a launch file's remap of it applies)
+   * \param queue where the callbacks go (outlives this object); null: called at once, in the
+   *        network thread (ImmediateCallbackQueue)
+   */
+  explicit ClockFollower(ros::NodeHandle nh, ros::CallbackQueueInterface* queue = nullptr);
   ClockFollower(const ClockFollower&) = delete;
   ClockFollower& operator=(const ClockFollower&) = delete;
 
