@@ -185,6 +185,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_lockstep_clock_lag ${catkin_LIBRARIES})
   add_dependencies(test_lockstep_clock_lag posture_controller_node ${catkin_EXPORTED_TARGETS})
 
+  # Lockstep with ~clock_from_odom: the time from the odometry's stamps, no /clock subscription.
+  add_rostest_gtest(test_clock_from_odom test/clock_from_odom.test test/test_clock_from_odom.cpp)
+  target_link_libraries(test_clock_from_odom ${catkin_LIBRARIES})
+  add_dependencies(test_clock_from_odom posture_controller_node ${catkin_EXPORTED_TARGETS})
+
   # controller.launch alone (cmd_vel, wall time) driving a kinematic fake base that the test plays.
   add_rostest_gtest(test_controller_standalone test/controller_standalone.test test/test_controller_standalone.cpp)
   target_link_libraries(test_controller_standalone ${catkin_LIBRARIES})

@@ -135,8 +135,12 @@ bound_processes_row() {
   kill -INT $ctl 2>/dev/null; wait $ctl 2>/dev/null
 }
 rosparam set /use_sim_time true
-bound_processes_row "bound (lockstep_bound): two processes, TF to the controller" --tf-listener
-bound_processes_row "bound (lockstep_bound): two processes" ""
+# The controller's side keeps its clock as posture_controller_node does in diffbot.launch's lockstep
+# (~clock_from_odom: from the odometry, no /clock); the second row as it did before, from /clock.
+bound_processes_row "bound (lockstep_bound): two processes, TF to the controller" "--tf-listener --clock-from-odom"
+bound_processes_row "bound (lockstep_bound): two processes, TF and /clock to the controller (its clock before)" \
+  --tf-listener
+bound_processes_row "bound (lockstep_bound): two processes" --clock-from-odom
 # With joint_states, and the real robot_state_publisher and path_publisher on its robot_0 topics.
 "$root/diffbot_description/scripts/diffbot_description.py" >"$out/bench_bound_robot.urdf" || fail "the robot description"
 rosparam set -t "$out/bench_bound_robot.urdf" /robot_0/robot_description
@@ -147,7 +151,8 @@ for _ in $(seq 100); do
     rostopic info /robot_0/odom 2>/dev/null | grep -q "path_publisher" && break
   sleep 0.1
 done
-bound_processes_row "bound (lockstep_bound): two processes with rsp and path_publisher" --tf-listener --joint-states
+bound_processes_row "bound (lockstep_bound): two processes with rsp and path_publisher" "--tf-listener --clock-from-odom" \
+  --joint-states
 kill -INT $bound_rsp $bound_path 2>/dev/null; wait $bound_rsp $bound_path 2>/dev/null
 bound_row "bound (lockstep_bound): one robot, two threads of a manager" --robots 1 --threads 2
 bound_row "bound (lockstep_bound): one robot, one thread" --robots 1 --threads 1

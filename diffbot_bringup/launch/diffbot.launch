@@ -52,6 +52,9 @@
           output="screen" respawn="$(arg respawn_controller)" respawn_delay="0.5">
       <param name="output" value="$(arg output)"/>
       <param name="serve_move_base" value="$(arg serve_move_base)"/>
+      <!-- In lockstep its ROS time from the odometry, which diffbot_sim stamps with each /clock:
+           no /clock into its process (diffbot_control/README.md) -->
+      <param name="clock_from_odom" value="$(arg lockstep)"/>
     </node>
     <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="posture_controller"
           args="load diffbot_control/PostureControllerNodelet $(arg manager) --no-bond" output="screen"

@@ -57,6 +57,8 @@
     <node unless="$(arg nodelet)" pkg="diffbot_control" type="posture_controller_node" name="posture_controller"
           output="screen" required="true">
       <param name="robots" value="$(arg robots)"/>
+      <!-- in lockstep its ROS time from robot_0's odometry (diffbot_control/README.md) -->
+      <param name="clock_from_odom" value="$(arg lockstep)"/>
     </node>
 
     <node if="$(arg goals)" pkg="diffbot_bringup" type="fleet_goals.py" name="fleet_goals" output="screen"

@@ -87,6 +87,7 @@ const BadCase kControllerCases[] = {
   { "zero_stopping_time", "stopping_time", "0" },
   { "negative_linear_limit", "max_linear_velocity", "-0.2" },
   { "string_angular_limit", "max_angular_velocity", "fast" },
+  { "clock_from_odom_without_lockstep", "posture_controller/clock_from_odom", "true" },
 };
 
 std::string caseName(const ::testing::TestParamInfo<BadConfig::ParamType>& info)

@@ -1,6 +1,7 @@
 #include "controller_group.h"
 
 #include <diffbot_msgs/param_reader.h>
+#include <nav_msgs/Odometry.h>
 
 #include <algorithm>
 #include <limits>
@@ -10,15 +11,38 @@
 namespace diffbot_control
 {
 
-ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
+ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool keeps_clock)
 {
   diffbot_msgs::ParamReader private_reader(private_nh);
   const std::vector<std::string> fleet = diffbot_msgs::readFleet(private_reader);
+  bool clock_from_odom = false;
+  private_reader.readBool("clock_from_odom", clock_from_odom, false);
   if (!private_reader.ok())
   {
     throw std::invalid_argument(private_reader.error());
   }
   const ControllerParams params = readControllerParams(nh, private_nh);
+  if (clock_from_odom && !params.lockstep)
+  {
+    throw std::invalid_argument("parameter '" + private_nh.resolveName("clock_from_odom") +
+                                "' = true needs '" + nh.resolveName("lockstep") +
+                                "' = true: only a lockstep simulator stamps the odometry of every /clock with it");
+  }
+  if (clock_from_odom && !keeps_clock)
+  {
+    throw std::invalid_argument("parameter '" + private_nh.resolveName("clock_from_odom") +
+                                "' = true is for posture_controller_node on /use_sim_time true: a nodelet's clock "
+                                "is its manager's, and on wall time there is no simulated clock to take");
+  }
+  if (keeps_clock)
+  {
+    // Before the controllers subscribe their odometry (ClockFollower::ofStamps): the time of a
+    // message is set before the controllers see it.
+    clock_ = clock_from_odom ? diffbot_msgs::ClockFollower::ofStamps<nav_msgs::Odometry>(
+                                   fleet.empty() ? nh : ros::NodeHandle(nh, fleet.front()), "odom",
+                                   PostureController::odomTransport()) :
+                               std::make_unique<diffbot_msgs::ClockFollower>(nh);
+  }
   tf_buffer_ = std::make_shared<tf2_ros::Buffer>();
   // "/tf" through the node handle, so a launch file's remap of /tf applies (in a nodelet too). On
   // a queue of its own that no thread waits on: the transforms are taken into the buffer before a
@@ -63,6 +87,10 @@ ControllerGroup::ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandl
     // A topic goal waits for the next tick; in lockstep the timer may be armed further ahead.
     controller->setTickRequest([this] { scheduleNextTick(ros::Time::now()); });
     controller->setTransformIntake([this] { tf_queue_.callAvailable(); });
+    if (clock_from_odom)
+    {
+      controller->takeClockFromOdometry();
+    }
     if (lockstep_ && controllers_.size() > 1)
     {
       controller->holdCommands([this] {

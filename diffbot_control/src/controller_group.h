@@ -1,5 +1,6 @@
 #pragma once
 
+#include <diffbot_msgs/own_clock.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
@@ -46,9 +47,12 @@ public:
   /**
    * \param nh node handle on the robot's (or fleet's) namespace
    * \param private_nh the node's private handle
+   * \param keeps_clock the process keeps its own clock (diffbot_msgs::startOwnClock true): the group
+   *        sets it, from /clock, or with `~clock_from_odom` true (lockstep only) from the stamps of
+   *        the first robot's odometry; false: roscpp keeps it (a nodelet's manager, or wall time)
    * \throws std::invalid_argument with one line naming the first missing, mistyped or invalid key
    */
-  ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+  ControllerGroup(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, bool keeps_clock);
 
   /// \brief Number of controllers (robots) [-].
   std::size_t size() const { return controllers_.size(); }
@@ -69,6 +73,7 @@ private:
   /// Re-arms the one-shot timer for the next tick after `clock` that a controller needs.
   void scheduleNextTick(const ros::Time& clock);
 
+  std::unique_ptr<diffbot_msgs::ClockFollower> clock_;  ///< keeps_clock: what sets the process's time
   TickGrid grid_;  ///< the ticks k / control_rate
   bool lockstep_ = false;  ///< the timer is armed only for the ticks a controller needs (see the class)
   ros::Timer timer_;

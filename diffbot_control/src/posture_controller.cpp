@@ -204,8 +204,7 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
 
   // tcpNoDelay: in lockstep the simulator waits for the reply to every odometry message, and
   // Nagle's algorithm with delayed ACKs would hold small messages for tens of milliseconds.
-  odom_sub_ = nh_.subscribe("odom", kQueueSize, &PostureController::odomCallback, this,
-                            ros::TransportHints().tcpNoDelay());
+  odom_sub_ = nh_.subscribe("odom", kQueueSize, &PostureController::odomCallback, this, odomTransport());
   goal_sub_ = nh_.subscribe("goal", kQueueSize, &PostureController::topicGoalCallback, this);
   simple_goal_sub_ = nh_.subscribe(kSimpleGoalTopic, kQueueSize, &PostureController::topicGoalCallback, this);
   action_server_.start();
@@ -231,7 +230,7 @@ PostureController::PostureController(const ros::NodeHandle& nh, const ros::NodeH
 
 void PostureController::checkStartup()
 {
-  if (ros::Time::isSimTime() && ros::Time::now().isZero())
+  if (ros::Time::isSimTime() && ros::Time::now().isZero() && !clock_from_odom_)
   {
     // Once per process: a fleet's controllers share the clock.
     ROS_WARN_ONCE("/use_sim_time is true but no /clock has come in %.0f s (wall clock): this controller's time "

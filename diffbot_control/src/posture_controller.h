@@ -110,6 +110,9 @@ public:
   PostureController(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh, const ControllerParams& params,
                     std::shared_ptr<tf2_ros::Buffer> tf_buffer);
 
+  /// \brief The transport the controller asks for on `odom` (a process's first subscriber's wins).
+  static ros::TransportHints odomTransport() { return ros::TransportHints().tcpNoDelay(); }
+
   /**
    * \brief One control tick from the clock (the owner's timer, shared by the controllers of a
    *        process): computes and publishes, except in lockstep while the odometry stamped at the
@@ -146,6 +149,10 @@ public:
    *        the transforms on a queue of their own (ControllerGroup). \param intake the owner's call
    */
   void setTransformIntake(std::function<void()> intake) { transform_intake_ = std::move(intake); }
+
+  /// \brief The process's ROS time comes from the odometry's stamps, not /clock (the owner's
+  ///        ~clock_from_odom): at the start a time of 0 means no odometry yet, not no /clock.
+  void takeClockFromOdometry() { clock_from_odom_ = true; }
 
   /// \brief Publishes the command held since the last call, if any. \return true if one was held
   bool flushCommand();
@@ -235,6 +242,7 @@ private:
   std::function<void()> tick_request_;  ///< the owner's timer re-arm for the next tick (setTickRequest)
   std::function<void()> command_held_;  ///< set: wheel_cmd is held for the owner (holdCommands)
   std::function<void()> transform_intake_;  ///< the owner's TF intake (setTransformIntake)
+  bool clock_from_odom_ = false;  ///< the time is the odometry's (takeClockFromOdometry)
   diffbot_msgs::WheelVelocities::Ptr held_command_;  ///< the tick's command until flushCommand()
   GoalId next_goal_id_ = 1;
   std::optional<ActiveGoal> active_;   ///< the goal the core drives or holds

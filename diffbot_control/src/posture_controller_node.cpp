@@ -15,20 +15,17 @@
 int main(int argc, char** argv)
 {
   // roscpp on wall time, without its /clock subscription: the node takes /clock itself, in the
-  // network thread that reads it (diffbot_msgs/own_clock.h).
+  // network thread that reads it, or in lockstep with ~clock_from_odom the odometry's stamps
+  // (diffbot_msgs/own_clock.h, ControllerGroup).
   diffbot_msgs::WallTimeArgs args(argc, argv, diffbot_msgs::kOwnClockKey);
   ros::init(args.argc(), args.argv(), "posture_controller");
   ros::NodeHandle nh;  // the robot's namespace: topics, action and the keys of diffbot.yaml
-  std::unique_ptr<diffbot_msgs::ClockFollower> clock;
-  if (diffbot_msgs::startOwnClock())
-  {
-    clock = std::make_unique<diffbot_msgs::ClockFollower>(nh);
-  }
+  const bool keeps_clock = diffbot_msgs::startOwnClock();  // then the group sets it (~clock_from_odom)
   ros::NodeHandle private_nh("~");
   std::unique_ptr<diffbot_control::ControllerGroup> controllers;
   try
   {
-    controllers = std::make_unique<diffbot_control::ControllerGroup>(nh, private_nh);
+    controllers = std::make_unique<diffbot_control::ControllerGroup>(nh, private_nh, keeps_clock);
   }
   catch (const std::invalid_argument& e)
   {

@@ -71,7 +71,7 @@ private:
     private_nh.setCallbackQueue(&queue_);
     try
     {
-      controllers_ = std::make_unique<ControllerGroup>(nh, private_nh);
+      controllers_ = std::make_unique<ControllerGroup>(nh, private_nh, false /* keeps_clock: the manager's */);
     }
     catch (const std::invalid_argument& e)
     {

@@ -63,30 +63,11 @@ protected:
         << "posture_controller_node did not connect";
   }
 
-  /// One lockstep step: clock and odometry at the next grid time; at a control tick, waits for
-  /// the wheel_cmd stamped with it. \return false when the tick's command did not come in time.
-  bool step()
-  {
-    world_.step();
-    const int64_t tick = world_.timeNs();
-    if (tick % kControlPeriodNs != 0)
-    {
-      ros::spinOnce();
-      return true;
-    }
-    return waitFor([&] { return world_.commandedAt(tick); }, kTickWait, kPollPeriod);
-  }
+  /// One lockstep step (FakeWorld::lockstepStep). \return false when the tick's command did not come in time
+  bool step() { return world_.lockstepStep(kControlPeriodNs, kTickWait, kPollPeriod); }
 
   /// Runs n steps; \return the number of control ticks whose command did not come.
-  int runSteps(int n)
-  {
-    int missed = 0;
-    for (int i = 0; i < n && ros::ok(); ++i)
-    {
-      missed += step() ? 0 : 1;
-    }
-    return missed;
-  }
+  int runSteps(int n) { return world_.lockstepSteps(n, kControlPeriodNs, kTickWait, kPollPeriod); }
 
   size_t jumpWarnings() const { return log_.countAt(rosgraph_msgs::Log::WARN, { kJumpWarning }); }
 

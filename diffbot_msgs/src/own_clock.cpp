@@ -55,10 +55,15 @@ ClockFollower::ClockFollower(ros::NodeHandle nh, ros::CallbackQueueInterface* qu
   ros::SubscribeOptions options;
   options.init<rosgraph_msgs::Clock>("/clock", kClockQueue,
                                      [](const rosgraph_msgs::Clock::ConstPtr& msg) { ros::Time::setNow(msg->clock); });
-  options.callback_queue = queue != nullptr ? queue : &queue_;
   // The transport as roscpp's own subscription asks for it (no tcpNoDelay): the lockstep loop does
   // not wait for /clock (controllers tick on the odometry), and tcpNoDelay measured no faster
   // (docs/BENCHMARKS.md, item 8).
+  subscribe(nh, options, queue);
+}
+
+void ClockFollower::subscribe(ros::NodeHandle& nh, ros::SubscribeOptions& options, ros::CallbackQueueInterface* queue)
+{
+  options.callback_queue = queue != nullptr ? queue : &queue_;
   subscriber_ = nh.subscribe(options);
 }
 

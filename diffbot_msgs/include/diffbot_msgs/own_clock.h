@@ -16,7 +16,12 @@
 //   (~publish_clock false) at each /clock it receives, through a ClockFollower on its own queue
 //   (it steps on them);
 // - the controller at each /clock it receives, in the network thread that has read it
-//   (ClockFollower): what roscpp's subscription does, without the hand-off.
+//   (ClockFollower): what roscpp's subscription does, without the hand-off;
+// - or, in lockstep with ~clock_from_odom true, the controller at each odometry of its (first)
+//   robot, from its header.stamp, in the network thread that has read it, and no /clock at all
+//   (ClockFollower::ofStamps): diffbot_sim stamps the odometry of every period with the /clock it
+//   publishes with it, so the time is the same, and two messages a control period fewer cross
+//   between the processes.
 // Their ros::Time is then the simulated time as before, and timers on it fire as before.
 //
 // A nodelet manager keeps roscpp's subscription: its other nodelets share the process's clock and
@@ -26,7 +31,12 @@
 #include <ros/node_handle.h>
 #include <ros/subscriber.h>
 
+#include <ros/time.h>
+#include <ros/transport_hints.h>
+
 #include <cstdint>
+#include <memory>
+#include <string>
 
 namespace diffbot_msgs
 {
@@ -74,9 +84,44 @@ public:
   ClockFollower(const ClockFollower&) = delete;
   ClockFollower& operator=(const ClockFollower&) = delete;
 
+  /**
+   * \brief The clock taken from the header stamps of a topic instead of /clock: ros::Time::setNow
+   *        at each message's header.stamp, forward or back, in the network thread that reads it.
+   *        Only where every /clock comes with a message of that topic stamped with it, on one
+   *        connection (diffbot_sim in lockstep: a robot's odometry of every period).
+   *
+   * Made before the process's other subscribers of the topic: roscpp hands a message to a topic's
+   * callbacks in the order they subscribed, so the time is set before the others are queued (and
+   * the message is deserialised once, here, for all of them).
+   * \tparam M a message type with a std_msgs/Header `header`
+   * \param nh the handle the topic is resolved in (its remaps apply)
+   * \param topic the topic, relative to nh
+   * \param hints the transport the process's other subscribers ask for (the first subscriber's wins)
+   */
+  template <class M>
+  static std::unique_ptr<ClockFollower> ofStamps(ros::NodeHandle nh, const std::string& topic,
+                                                 const ros::TransportHints& hints);
+
 private:
+  ClockFollower() = default;
+  /// Subscribes `options` with its callbacks on `queue`, or null: at once (queue_).
+  void subscribe(ros::NodeHandle& nh, ros::SubscribeOptions& options, ros::CallbackQueueInterface* queue);
+
   ImmediateCallbackQueue queue_;  ///< outlives the subscription
   ros::Subscriber subscriber_;
 };
+
+template <class M>
+std::unique_ptr<ClockFollower> ClockFollower::ofStamps(ros::NodeHandle nh, const std::string& topic,
+                                                       const ros::TransportHints& hints)
+{
+  constexpr uint32_t kStampQueue = 1;  ///< messages kept for the callback: only the newest counts [-]
+  std::unique_ptr<ClockFollower> follower(new ClockFollower());
+  ros::SubscribeOptions options;
+  options.init<M>(topic, kStampQueue, [](const typename M::ConstPtr& msg) { ros::Time::setNow(msg->header.stamp); });
+  options.transport_hints = hints;
+  follower->subscribe(nh, options, nullptr);
+  return follower;
+}
 
 }  // namespace diffbot_msgs

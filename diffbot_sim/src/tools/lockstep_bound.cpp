@@ -1,6 +1,7 @@
 // The lockstep contract's messages and nothing else: how fast roscpp alone can carry them.
 //   lockstep_bound [--robots N] [--seconds S] [--threads 1|2] [--batched] [--joint-states]
-//   lockstep_bound --role sim|controller [--robots N] [--seconds S] [--joint-states]   (two processes)
+//   lockstep_bound --role sim|controller [--robots N] [--seconds S] [--joint-states] [--tf-listener]
+//                  [--clock-from-odom]   (two processes; the last for the controller's side)
 // prints, from the simulator's side:
 //   "lockstep_bound: 100 robots, per-robot topics, 2 threads: 5120 periods in 5.00 s wall: RTF 20.5
 //    (9.77 us per robot and period)"
@@ -22,7 +23,9 @@
 //   --threads 1   both queues served in turn by one thread: no hand-off between threads at all,
 //                 roscpp's own per-message cost only;
 //   --role        one side per process: run "--role controller" first, then "--role sim"; each
-//                 keeps its process's clock as its node does (diffbot_msgs/own_clock.h);
+//                 keeps its process's clock as its node does (diffbot_msgs/own_clock.h): the
+//                 controller's from /clock, or with --clock-from-odom from robot_0's odometry
+//                 stamps and without /clock, as posture_controller_node with ~clock_from_odom;
 //   --batched     a change of the contract, for comparison: the fleet's odometry of a tick in one
 //                 message (fleet_odom) and its commands in one (fleet_cmd), Float64MultiArray.
 
@@ -73,6 +76,8 @@ struct Options
   bool joint_states = false;
   bool tf_listener = false;  ///< the controller subscribes /tf (as its TF listener does, on a queue of its own)
   bool keeps_clock = false;  ///< --role sim: sets the process's ros::Time at each /clock, as diffbot_sim_node
+  /// --role controller: the time from robot_0's odometry, not /clock (posture_controller_node's ~clock_from_odom)
+  bool clock_from_odom = false;
   std::string role = "both";  ///< both | sim | controller
 };
 
@@ -430,6 +435,10 @@ bool parse(int argc, char** argv, Options* options)
       {
         options->tf_listener = true;
       }
+      else if (a == "--clock-from-odom")
+      {
+        options->clock_from_odom = true;
+      }
       else if (a == "--wall-time")
       {
         // handled before ros::init
@@ -445,6 +454,7 @@ bool parse(int argc, char** argv, Options* options)
     }
   }
   return options->robots >= 1 && options->seconds > 0.0 && (options->threads == 1 || options->threads == 2) &&
+         (!options->clock_from_odom || options->role == "controller") &&
          (options->role == "both" || options->role == "sim" || options->role == "controller");
 }
 }  // namespace
@@ -469,7 +479,7 @@ int main(int argc, char** argv)
   {
     std::fprintf(stderr,
                  "usage: lockstep_bound [--robots N>=1] [--seconds S>0] [--threads 1|2] [--batched] [--joint-states] "
-                 "[--tf-listener] [--role both|sim|controller] [--wall-time]\n");
+                 "[--tf-listener] [--role both|sim|controller [--clock-from-odom]] [--wall-time]\n");
     return 2;
   }
   ros::CallbackQueue sim_queue;
@@ -480,7 +490,11 @@ int main(int argc, char** argv)
     std::unique_ptr<diffbot_msgs::ClockFollower> clock;
     if (keeps_clock)
     {
-      clock = std::make_unique<diffbot_msgs::ClockFollower>(ros::NodeHandle());
+      // As posture_controller_node's ControllerGroup: before the controller's odometry subscription.
+      clock = options.clock_from_odom ?
+                  diffbot_msgs::ClockFollower::ofStamps<nav_msgs::Odometry>(
+                      ros::NodeHandle(), robotTopic(0, "odom"), ros::TransportHints().tcpNoDelay()) :
+                  std::make_unique<diffbot_msgs::ClockFollower>(ros::NodeHandle());
     }
     Controller controller(options, &controller_queue);
     while (ros::ok())

@@ -31,6 +31,7 @@
 #include "diffbot_msgs/planar.h"
 #include "diffbot_testing/goals.h"
 #include "diffbot_testing/sim_time.h"
+#include "diffbot_testing/wait.h"
 
 namespace diffbot_testing
 {
@@ -296,6 +297,38 @@ public:
       }
     }
     return false;
+  }
+
+  /**
+   * \brief One step of a lockstep simulator, with the node handle's queue the global one: step(),
+   *        and at a control tick (a multiple of control_period_ns) a wait for the wheel_cmd stamped
+   *        with it, as diffbot_sim does with lockstep: true.
+   * \param control_period_ns 1 / control_rate [ns, sim]
+   * \param tick_wait wall deadline for the tick's command [s]
+   * \param poll wall pause between two looks [s]
+   * \return false when the tick's command did not come in time
+   */
+  bool lockstepStep(int64_t control_period_ns, double tick_wait, double poll)
+  {
+    step();
+    const int64_t tick = timeNs();
+    if (tick % control_period_ns != 0)
+    {
+      ros::spinOnce();
+      return true;
+    }
+    return waitFor([&] { return commandedAt(tick); }, tick_wait, poll);
+  }
+
+  /// \brief n lockstepStep()s (while ROS is up). \return the control ticks whose command did not come
+  int lockstepSteps(int n, int64_t control_period_ns, double tick_wait, double poll)
+  {
+    int missed = 0;
+    for (int i = 0; i < n && ros::ok(); ++i)
+    {
+      missed += lockstepStep(control_period_ns, tick_wait, poll) ? 0 : 1;
+    }
+    return missed;
   }
 
   /// \brief Called for every cmd_vel after the robot took it (on the callback's thread, outside the lock).
