@@ -65,6 +65,8 @@ constexpr double kExact = 1.0e-9;            // equality of values passed throug
 constexpr double kVelocityTolerance = 1.0e-6;  // equality of computed velocities [m/s]
 constexpr int64_t kControlPeriodNs = 20000000;  // control_rate 50 Hz [ns]
 constexpr int kLockstepSteps = 100;          // world steps of the lockstep check: 1 s [-]
+constexpr double kTickWait = 0.5;            // wall wait for the controller's state of one tick [s]
+constexpr double kTickPoll = 0.0005;         // wall pause between two looks for it [s]
 constexpr double kLockstepWait = 1.0;        // wall wait for the command of one control tick [s]
 constexpr char kNodeName[] = "/bot/posture_controller";
 
@@ -105,13 +107,42 @@ public:
   }
 
   /// Steps the world until the condition holds or sim_timeout of simulated time has passed [s].
+  /// At each control tick the clock waits (up to kTickWait of wall time) for the controller's
+  /// state of that tick before it moves on: on a busy machine the run slows down, instead of the
+  /// clock passing a tick before the controller has served it (its reaction would then take more
+  /// simulated time, and the status it publishes at the tick carry a clock a step past it).
   bool runUntil(const std::function<bool()>& condition, double sim_timeout)
   {
-    return world.runUntil(condition, sim_timeout, kWallCap);
+    const int64_t end_ns = world.timeNs() + diffbot_testing::nsFromSeconds(sim_timeout);
+    const ros::WallTime wall_end = ros::WallTime::now() + ros::WallDuration(kWallCap);
+    while (ros::ok() && world.timeNs() < end_ns && ros::WallTime::now() < wall_end)
+    {
+      world.stepPaced();
+      const int64_t tick = world.timeNs();
+      if (tick % kControlPeriodNs == 0)
+      {
+        waitFor([&] { return stateAtOrAfter(tick); }, kTickWait, kTickPoll);
+      }
+      if (condition())
+      {
+        return true;
+      }
+    }
+    return false;
   }
 
-  /// Steps for a span of simulated time [s].
-  void runFor(double sim_time) { world.runFor(sim_time, kWallCap); }
+  /// Steps for a span of simulated time [s], paced as runUntil.
+  void runFor(double sim_time)
+  {
+    runUntil([] { return false; }, sim_time);
+  }
+
+  /// Whether the controller's latest state is stamped at or after `tick_ns` [ns].
+  bool stateAtOrAfter(int64_t tick_ns) const
+  {
+    const ControllerState::ConstPtr msg = state.get();
+    return msg && static_cast<int64_t>(msg->header.stamp.toNSec()) >= tick_ns;
+  }
 
   /// The controller's latest state (a default one before the first).
   ControllerState latest() const
