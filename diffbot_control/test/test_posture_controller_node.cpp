@@ -92,6 +92,12 @@ class Rig
 public:
   Rig()
   {
+    // At each control tick the world's clock waits for the controller's state of that tick: on a
+    // busy machine the run slows down, instead of the clock passing a tick before the controller
+    // has served it (its reaction would then take more simulated time, and the status it
+    // publishes at the tick carry a clock a step past it).
+    world.paceOnTicks(
+        kControlPeriodNs, [this](int64_t tick) { return stateAtOrAfter(tick); }, kTickWait, kTickPoll);
     world.onWheels([this](const diffbot_msgs::WheelVelocities& msg) {
       wheel = msg;
       wheels_finite = wheels_finite && std::isfinite(msg.right) && std::isfinite(msg.left);
@@ -107,35 +113,13 @@ public:
   }
 
   /// Steps the world until the condition holds or sim_timeout of simulated time has passed [s].
-  /// At each control tick the clock waits (up to kTickWait of wall time) for the controller's
-  /// state of that tick before it moves on: on a busy machine the run slows down, instead of the
-  /// clock passing a tick before the controller has served it (its reaction would then take more
-  /// simulated time, and the status it publishes at the tick carry a clock a step past it).
   bool runUntil(const std::function<bool()>& condition, double sim_timeout)
   {
-    const int64_t end_ns = world.timeNs() + diffbot_testing::nsFromSeconds(sim_timeout);
-    const ros::WallTime wall_end = ros::WallTime::now() + ros::WallDuration(kWallCap);
-    while (ros::ok() && world.timeNs() < end_ns && ros::WallTime::now() < wall_end)
-    {
-      world.stepPaced();
-      const int64_t tick = world.timeNs();
-      if (tick % kControlPeriodNs == 0)
-      {
-        waitFor([&] { return stateAtOrAfter(tick); }, kTickWait, kTickPoll);
-      }
-      if (condition())
-      {
-        return true;
-      }
-    }
-    return false;
+    return world.runUntil(condition, sim_timeout, kWallCap);
   }
 
-  /// Steps for a span of simulated time [s], paced as runUntil.
-  void runFor(double sim_time)
-  {
-    runUntil([] { return false; }, sim_time);
-  }
+  /// Steps for a span of simulated time [s].
+  void runFor(double sim_time) { world.runFor(sim_time, kWallCap); }
 
   /// Whether the controller's latest state is stamped at or after `tick_ns` [ns].
   bool stateAtOrAfter(int64_t tick_ns) const

@@ -160,6 +160,26 @@ public:
     ros::spinOnce();
     ros::WallDuration(options_.wall_per_step).sleep();
     ros::spinOnce();
+    if (tick_pace_)
+    {
+      tick_pace_();
+    }
+  }
+
+  /**
+   * \brief From now on stepPaced() (so runUntil() and runFor()) waits at each control tick, up to
+   *        `tick_wait` of wall time, until `served(tick)` holds: on a busy machine the run slows
+   *        down instead of the clock passing a tick before the node under test has served it.
+   * \param control_period_ns 1 / control_rate [ns, sim]
+   * \param served whether the node has served the tick [ns, sim] (evaluated after spins)
+   * \param tick_wait wall deadline of one tick's wait [s]; a tick not served by then is passed
+   * \param poll wall pause between two looks [s]
+   */
+  void paceOnTicks(int64_t control_period_ns, std::function<bool(int64_t)> served, double tick_wait, double poll)
+  {
+    tick_pace_ = [this, control_period_ns, served = std::move(served), tick_wait, poll] {
+      serveTick(control_period_ns, served, tick_wait, poll);
+    };
   }
 
   /**
@@ -311,13 +331,7 @@ public:
   bool lockstepStep(int64_t control_period_ns, double tick_wait, double poll)
   {
     step();
-    const int64_t tick = timeNs();
-    if (tick % control_period_ns != 0)
-    {
-      ros::spinOnce();
-      return true;
-    }
-    return waitFor([&] { return commandedAt(tick); }, tick_wait, poll);
+    return serveTick(control_period_ns, [this](int64_t tick) { return commandedAt(tick); }, tick_wait, poll);
   }
 
   /// \brief n lockstepStep()s (while ROS is up). \return the control ticks whose command did not come
@@ -329,6 +343,22 @@ public:
       missed += lockstepStep(control_period_ns, tick_wait, poll) ? 0 : 1;
     }
     return missed;
+  }
+
+  /**
+   * \brief At a control tick (the time a multiple of control_period_ns) waits up to `tick_wait` of
+   *        wall time until `served(tick)` holds; off the grid, one spin.
+   * \return false when the tick was not served in time
+   */
+  bool serveTick(int64_t control_period_ns, const std::function<bool(int64_t)>& served, double tick_wait, double poll)
+  {
+    const int64_t tick = timeNs();
+    if (tick % control_period_ns != 0)
+    {
+      ros::spinOnce();
+      return true;
+    }
+    return waitFor([&] { return served(tick); }, tick_wait, poll);
   }
 
   /// \brief Called for every cmd_vel after the robot took it (on the callback's thread, outside the lock).
@@ -406,6 +436,7 @@ private:
   ros::WallTimer odom_timer_;
   std::function<void(const geometry_msgs::Twist&)> twist_hook_;
   std::function<void(const diffbot_msgs::WheelVelocities&)> wheel_hook_;
+  std::function<void()> tick_pace_;  ///< paceOnTicks(): the wait at each control tick, set by the test thread
   bool odometry_on_ = true;  ///< written and read by the test thread only
 
   mutable std::mutex mutex_;
